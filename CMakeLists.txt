@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.16)
+project(marsupial_explorer)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# scripts/ holds the developer scripts (setup, build, test): they work on the source tree and are
+# not part of an installed package. catkin's include paths go to the ROS targets only
+# (me_use_ros below), never to the ROS-free core libraries.
+#catkin_lint: ignore uninstalled_script
+#catkin_lint: ignore unused_catkin_include_dirs
+find_package(catkin REQUIRED COMPONENTS
+  cv_bridge
+  diagnostic_msgs
+  geometry_msgs
+  image_transport
+  message_filters
+  message_generation
+  nav_msgs
+  pcl_conversions
+  rosbag
+  roscpp
+  sensor_msgs
+  std_msgs
+  std_srvs
+  tf2
+  tf2_eigen
+  tf2_ros
+  tf2_sensor_msgs
+  visualization_msgs)
+find_package(Eigen3 REQUIRED)
+find_package(Boost REQUIRED COMPONENTS filesystem program_options)
+find_package(yaml-cpp REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common io kdtree features registration)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(octomap REQUIRED)
+
+add_message_files(FILES
+  CandidatePath.msg
+  DeploymentZone.msg
+  GraphEdge.msg
+  GraphNode.msg
+  NavigationGraph.msg
+  TraversabilityGrid.msg
+  VoxelBlock.msg
+  VoxelBlockArray.msg)
+add_service_files(FILES
+  Colocalize.srv
+  HandoffGraph.srv
+  LoadMap.srv
+  QueryFootprint.srv
+  SaveMap.srv)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES me_common me_ros
+  CATKIN_DEPENDS
+    cv_bridge diagnostic_msgs geometry_msgs image_transport message_filters message_runtime
+    nav_msgs pcl_conversions rosbag roscpp sensor_msgs std_msgs std_srvs tf2 tf2_eigen tf2_ros
+    tf2_sensor_msgs visualization_msgs
+  DEPENDS Boost EIGEN3)
+
+# Core libraries (no ROS) see only include/ and Eigen; ROS targets add catkin's paths with
+# me_use_ros(<target>), so a ROS header in core code fails to compile as well as the CI check.
+include_directories(include)
+function(me_use_ros target)
+  target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${target} ${catkin_LIBRARIES})
+  add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+endfunction()
+
+# One file per library target: cmake/<target>.cmake (sources, tests, benchmarks, tools).
+include(cmake/testing.cmake)
+include(cmake/me_common.cmake)
+# Core modules, each added by its own issue (OPTIONAL: a module not written yet is skipped).
+foreach(module sim elevation semantics tsdf planning handoff)
+  include(cmake/me_${module}.cmake OPTIONAL)
+endforeach()
+include(cmake/me_ros.cmake)
+
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
