@@ -77,11 +77,11 @@ endfunction()
 # One file per library target: cmake/<target>.cmake (sources, tests, benchmarks, tools).
 include(cmake/testing.cmake)
 include(cmake/me_common.cmake)
+include(cmake/me_ros.cmake)
 # Core modules, each added by its own issue (OPTIONAL: a module not written yet is skipped).
 foreach(module sim elevation semantics tsdf planning handoff)
   include(cmake/me_${module}.cmake OPTIONAL)
 endforeach()
-include(cmake/me_ros.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
