@@ -5,6 +5,7 @@ add_library(me_common
   src/common/navigation_graph.cpp
   src/common/polygon_raster.cpp
   src/common/scoped_timer.cpp
+  src/common/terrain_class.cpp
   src/common/transform.cpp
   src/common/traversability_grid.cpp)
 target_link_libraries(me_common PUBLIC Eigen3::Eigen)

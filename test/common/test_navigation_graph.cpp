@@ -1,5 +1,6 @@
 #include "marsupial_explorer/common/colormap.h"
 #include "marsupial_explorer/common/navigation_graph.h"
+#include "marsupial_explorer/common/terrain_class.h"
 #include "marsupial_explorer/common/traversability_grid.h"
 
 #include <gtest/gtest.h>
@@ -69,6 +70,16 @@ TEST(Colormap, EndsAndUnknown) {
   EXPECT_FLOAT_EQ(traversabilityColor(0.5f).g, 1.0f);
   EXPECT_FLOAT_EQ(traversabilityColor(7.0f).g, 1.0f);
   EXPECT_FLOAT_EQ(traversabilityColor(std::nanf("")).r, 0.5f);
+}
+
+TEST(TerrainClass, NamesRoundTripAndEncodingIsFixed) {
+  for (int i = 0; i < kNumTerrainClasses; ++i) {
+    const auto c = static_cast<TerrainClass>(i);
+    EXPECT_EQ(terrainClassFromName(terrainClassName(c)), c);
+  }
+  EXPECT_EQ(static_cast<int>(TerrainClass::kUndesirable), 1);
+  EXPECT_EQ(static_cast<int>(TerrainClass::kOptimal), 3);
+  EXPECT_FALSE(terrainClassFromName("lava").has_value());
 }
 
 }  // namespace
