@@ -5,6 +5,13 @@
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <unistd.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <string>
+
 namespace {
 
 marsupial_explorer::NavigationGraph makeGraph() {
@@ -58,9 +65,9 @@ TEST(GraphVisualizerNode, PublishesMarkersAndDescribesTheGraph) {
   EXPECT_EQ(markers->markers[0].action, visualization_msgs::Marker::DELETEALL);
   EXPECT_EQ(markers->markers[1].ns, "candidate/nodes");
   EXPECT_EQ(markers->markers[1].points.size(), 3u);
-  EXPECT_DOUBLE_EQ(markers->markers[1].scale.x, 0.3);
+  EXPECT_DOUBLE_EQ(markers->markers[1].scale.x, 0.25);  // config/graph_visualizer.yaml
   EXPECT_EQ(markers->markers[2].ns, "candidate/frontiers");
-  EXPECT_DOUBLE_EQ(markers->markers[2].scale.x, 0.7);
+  EXPECT_DOUBLE_EQ(markers->markers[2].scale.x, 0.6);
   EXPECT_EQ(markers->markers[3].points.size(), 6u);  // the dangling edge is left out
   EXPECT_EQ(markers->markers[3].header.frame_id, "map");
 
@@ -71,6 +78,34 @@ TEST(GraphVisualizerNode, PublishesMarkersAndDescribesTheGraph) {
             std::string::npos)
       << after.response.message;
   EXPECT_NE(after.response.message.find("1 dangling edges"), std::string::npos);
+}
+
+// Runs the node binary (next to this test's) with extra arguments; returns its exit code and
+// output.
+std::pair<int, std::string> runNode(const std::string& args) {
+  std::array<char, 4096> path{};
+  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size() - 1);
+  std::string exe(path.data(), n > 0 ? n : 0);
+  exe = exe.substr(0, exe.rfind('/')) + "/graph_visualizer_node";
+  FILE* pipe = popen(("timeout 20 " + exe + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 512> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(GraphVisualizerNode, BadParameterStopsTheNodeNamingIt) {
+  const auto [code, out] = runNode("__name:=bad_visualizer _edge_width_m:=-0.5");
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("'edge_width_m' = -0.5 must be > 0"), std::string::npos) << out;
+}
+
+TEST(GraphVisualizerNode, WrongParameterTypeStopsTheNodeNamingIt) {
+  const auto [code, out] = runNode("__name:=bad_visualizer2 _node_scale_m:=big");
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("'/bad_visualizer2/node_scale_m' has the wrong type"), std::string::npos)
+      << out;
 }
 
 }  // namespace
