@@ -1,0 +1,47 @@
+// Node confidence C(n) (paper eq. 7) and path confidence Π_C (paper eq. 8). Pure, thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+namespace me {
+
+struct ConfidenceConfig {
+  double w_g = 4.0;      //!< weight of the geometric traversability T^g_avg (eq. 7)
+  double w_s = 3.0;      //!< weight of the semantic traversability T^s_avg (eq. 7)
+  double w_v = 1.0;      //!< weight of the volumetric gain Φ(n) (eq. 7)
+  double c_crit = 0.95;  //!< C(n) <= c_crit marks a node critical and penalizes its path (eq. 8)
+  double lambda = 1.0;   //!< penalty exponent: a penalized path's Π_C is scaled by e^-λ (eq. 8)
+  //! T value used where T^g_avg or T^s_avg is unknown (NaN): neither safe (1) nor fatal (0).
+  double unknown_traversability = 0.5;
+  void validate() const;
+};
+
+struct PathConfidence {
+  double confidence = 0.0;  //!< Π_C
+  bool penalized = false;   //!< some node had C(n) <= c_crit
+  //! index of the first node with C(n) <= c_crit, or kNone
+  std::size_t first_critical = kNone;
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+};
+
+class ConfidenceEvaluator {
+ public:
+  explicit ConfidenceEvaluator(const ConfidenceConfig& config);
+
+  /// C(n) = 1 / (1 + e^-(w_g T^g_avg + w_s T^s_avg + w_v Φ(n))) (eq. 7); NaN T → the configured
+  /// unknown value; a non-finite Φ counts as 0 gain.
+  double nodeConfidence(double trav_geometric, double trav_semantic, double gain) const;
+
+  /// Π_C = mean C(n), times e^-λ if any C(n) <= c_crit (eq. 8; the paper's Σ_{i=0..k}/k is read
+  /// as the mean over the path's k+1 nodes). An empty path has confidence 0, not penalized.
+  PathConfidence pathConfidence(const std::vector<double>& node_confidences) const;
+
+  const ConfidenceConfig& config() const { return config_; }
+
+ private:
+  ConfidenceConfig config_;
+};
+
+}  // namespace me

@@ -1,0 +1,72 @@
+// Decides each planning cycle whether the ground robot drives on along a confident candidate
+// path or declares an aerial deployment zone at the barrier of a penalized but valuable path
+// (paper §III-C, §IV-A), with hysteresis so one noisy cycle does not flip the decision.
+// Not thread-safe (keeps the decision state between cycles).
+#pragma once
+
+#include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/planning/confidence.h"
+#include "marsupial_explorer/planning/dtw.h"
+
+#include <string>
+#include <vector>
+
+namespace me {
+
+/// A candidate path Π with everything the decision needs, root first.
+struct EvaluatedPath {
+  std::vector<NodeId> node_ids;
+  Path3d positions;
+  std::vector<double> node_confidence;  //!< C(n) per node (eq. 7)
+  std::vector<double> node_gain;        //!< Φ(n) per node (eq. 6)
+  std::vector<bool> is_frontier;        //!< Φ(n) > Φ_min per node
+  double length_m = 0.0;
+  PathConfidence confidence;  //!< Π_C (eq. 8)
+};
+
+struct DeploymentDetectorConfig {
+  double go_threshold = 0.8;  //!< a path with Π_C >= this (and not penalized) may be followed
+  double phi_deploy = 0.8;    //!< frontier gain beyond a barrier that makes deployment worth it
+  //! utility of a confident path = w_confidence·Π_C + w_gain·max frontier Φ − w_length·length_m
+  double w_confidence = 1.0;
+  double w_gain = 0.5;
+  double w_length = 0.02;     //!< [1/m]
+  int hysteresis_cycles = 3;  //!< consecutive cycles a changed decision needs before it holds
+  void validate() const;
+};
+
+enum class Decision { kExplore, kDeploy, kNoPath };
+const char* decisionName(Decision d);
+
+struct DecisionResult {
+  Decision decision = Decision::kNoPath;
+  std::size_t path_index = 0;     //!< the path to follow (kExplore) or to deploy along (kDeploy)
+  std::size_t barrier_index = 0;  //!< kDeploy: index of the deployment-zone node in that path
+  std::vector<NodeId> frontiers_beyond;  //!< kDeploy: frontier nodes past the barrier
+  double utility = 0.0;
+  std::string reason;
+};
+
+class DeploymentDetector {
+ public:
+  explicit DeploymentDetector(const DeploymentDetectorConfig& config);
+
+  /// The decision this cycle's paths support, without hysteresis.
+  DecisionResult decideOnce(const std::vector<EvaluatedPath>& paths) const;
+  /// The decision in force after this cycle (hysteresis applied).
+  DecisionResult update(const std::vector<EvaluatedPath>& paths);
+  Decision current() const { return current_; }
+  void reset();
+
+ private:
+  bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
+  bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
+  bool tryDecision(Decision d, const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
+
+  DeploymentDetectorConfig config_;
+  Decision current_ = Decision::kNoPath;
+  Decision pending_ = Decision::kNoPath;
+  int pending_cycles_ = 0;
+};
+
+}  // namespace me

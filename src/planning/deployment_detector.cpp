@@ -1,0 +1,157 @@
+#include "marsupial_explorer/planning/deployment_detector.h"
+
+#include "marsupial_explorer/common/config_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace me {
+
+void DeploymentDetectorConfig::validate() const {
+  checkInRange(go_threshold, 0.0, 1.0, "go_threshold");
+  check(phi_deploy, GT, -1e9, "phi_deploy");
+  check(w_confidence, GE, 0.0, "w_confidence");
+  check(w_gain, GE, 0.0, "w_gain");
+  check(w_length, GE, 0.0, "w_length");
+  check(hysteresis_cycles, GE, 1, "hysteresis_cycles");
+}
+
+const char* decisionName(Decision d) {
+  switch (d) {
+    case Decision::kExplore:
+      return "explore";
+    case Decision::kDeploy:
+      return "deploy";
+    case Decision::kNoPath:
+      return "no_path";
+  }
+  return "unknown";
+}
+
+DeploymentDetector::DeploymentDetector(const DeploymentDetectorConfig& config) : config_(config) {
+  config_.validate();
+}
+
+void DeploymentDetector::reset() {
+  current_ = pending_ = Decision::kNoPath;
+  pending_cycles_ = 0;
+}
+
+namespace {
+double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = from; i < p.node_gain.size() && i < p.is_frontier.size(); ++i) {
+    if (p.is_frontier[i]) best = std::max(best, p.node_gain[i]);
+  }
+  return best;
+}
+}  // namespace
+
+bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
+                                    DecisionResult* out) const {
+  bool found = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const auto& p = paths[i];
+    if (p.confidence.penalized || p.confidence.confidence < config_.go_threshold) continue;
+    const double gain = maxFrontierGain(p, 0);
+    const double u = config_.w_confidence * p.confidence.confidence +
+                     config_.w_gain * (std::isfinite(gain) ? gain : 0.0) -
+                     config_.w_length * p.length_m;
+    if (!found || u > out->utility) {
+      *out = DecisionResult{Decision::kExplore, i, 0, {}, u, ""};
+      std::ostringstream os;
+      os << "confident path " << i << ": Pi_C " << p.confidence.confidence
+         << " >= " << config_.go_threshold;
+      out->reason = os.str();
+      found = true;
+    }
+  }
+  return found;
+}
+
+bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
+                                   DecisionResult* out) const {
+  bool found = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const auto& p = paths[i];
+    if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) continue;
+    const std::size_t critical = p.confidence.first_critical;
+    const double gain = maxFrontierGain(p, critical);
+    if (!(gain >= config_.phi_deploy)) continue;
+    if (found && gain <= out->utility) continue;
+    DecisionResult r;
+    r.decision = Decision::kDeploy;
+    r.path_index = i;
+    r.barrier_index = critical == 0 ? 0 : critical - 1;  // last confident node before the barrier
+    for (std::size_t k = critical; k < p.node_ids.size() && k < p.is_frontier.size(); ++k) {
+      if (p.is_frontier[k]) r.frontiers_beyond.push_back(p.node_ids[k]);
+    }
+    r.utility = gain;
+    std::ostringstream os;
+    os << "path " << i << " penalized at node " << p.node_ids[critical] << " (C "
+       << p.node_confidence[critical] << "), frontier gain beyond " << gain << " >= phi_deploy "
+       << config_.phi_deploy;
+    r.reason = os.str();
+    *out = r;
+    found = true;
+  }
+  return found;
+}
+
+bool DeploymentDetector::tryDecision(Decision d, const std::vector<EvaluatedPath>& paths,
+                                     DecisionResult* out) const {
+  switch (d) {
+    case Decision::kExplore:
+      return tryExplore(paths, out);
+    case Decision::kDeploy:
+      return tryDeploy(paths, out);
+    case Decision::kNoPath:
+      *out = DecisionResult{};
+      out->reason = paths.empty() ? "no candidate paths"
+                                  : "no confident path and no frontier worth a deployment";
+      return true;
+  }
+  return false;
+}
+
+DecisionResult DeploymentDetector::decideOnce(const std::vector<EvaluatedPath>& paths) const {
+  DecisionResult r;
+  if (tryDecision(Decision::kExplore, paths, &r)) return r;
+  if (tryDecision(Decision::kDeploy, paths, &r)) return r;
+  tryDecision(Decision::kNoPath, paths, &r);
+  return r;
+}
+
+DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& paths) {
+  const DecisionResult raw = decideOnce(paths);
+  if (raw.decision == current_ || current_ == Decision::kNoPath) {
+    current_ = raw.decision;  // leaving "no path" needs no confirmation: there is nothing to hold
+    pending_cycles_ = 0;
+    return raw;
+  }
+  if (raw.decision == pending_) {
+    ++pending_cycles_;
+  } else {
+    pending_ = raw.decision;
+    pending_cycles_ = 1;
+  }
+  if (pending_cycles_ >= config_.hysteresis_cycles) {
+    current_ = raw.decision;
+    pending_cycles_ = 0;
+    return raw;
+  }
+  // Not confirmed yet: keep the current decision if this cycle's paths still support it.
+  DecisionResult held;
+  if (tryDecision(current_, paths, &held)) {
+    held.reason += " (held; '" + std::string(decisionName(raw.decision)) + "' seen " +
+                   std::to_string(pending_cycles_) + "/" +
+                   std::to_string(config_.hysteresis_cycles) + " cycles)";
+    return held;
+  }
+  current_ = raw.decision;  // the current decision is impossible now: switch at once
+  pending_cycles_ = 0;
+  return raw;
+}
+
+}  // namespace me

@@ -1,0 +1,103 @@
+// The follow / deploy decision and its hysteresis.
+#include "marsupial_explorer/planning/deployment_detector.h"
+
+#include <gtest/gtest.h>
+
+namespace me {
+namespace {
+
+// A straight path of n nodes with the given node confidences; the last node is a frontier with
+// gain `end_gain`.
+EvaluatedPath makePath(std::uint64_t first_id, const std::vector<double>& conf, double end_gain,
+                       const ConfidenceEvaluator& eval) {
+  EvaluatedPath p;
+  for (std::size_t i = 0; i < conf.size(); ++i) {
+    p.node_ids.push_back(NodeId(first_id + i));
+    p.positions.push_back(Vec3d(double(i), 0, 0));
+    p.node_confidence.push_back(conf[i]);
+    const bool last = i + 1 == conf.size();
+    p.node_gain.push_back(last ? end_gain : 0.1);
+    p.is_frontier.push_back(last);
+  }
+  p.length_m = double(conf.size() - 1);
+  p.confidence = eval.pathConfidence(conf);
+  return p;
+}
+
+class DetectorTest : public ::testing::Test {
+ protected:
+  DetectorTest() : eval_(confidenceConfig()) {}
+  static ConfidenceConfig confidenceConfig() {
+    ConfidenceConfig c;
+    c.c_crit = 0.7;
+    c.lambda = 1.0;
+    return c;
+  }
+  ConfidenceEvaluator eval_;
+};
+
+TEST_F(DetectorTest, FollowsTheBestConfidentPath) {
+  DeploymentDetectorConfig dc;
+  dc.go_threshold = 0.8;
+  const DeploymentDetector d(dc);
+  const std::vector<EvaluatedPath> paths = {makePath(0, {0.9, 0.85, 0.82}, 1.0, eval_),
+                                            makePath(10, {0.95, 0.95, 0.96}, 1.0, eval_),
+                                            makePath(20, {0.95, 0.3, 0.9}, 2.0, eval_)};
+  const auto r = d.decideOnce(paths);
+  EXPECT_EQ(r.decision, Decision::kExplore);
+  EXPECT_EQ(r.path_index, 1u);
+}
+
+TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  const DeploymentDetector d(dc);
+  // Path 0: barrier at node index 3 (C 0.4), valuable frontier beyond. Path 1: low-value frontier.
+  const std::vector<EvaluatedPath> paths = {
+      makePath(0, {0.95, 0.9, 0.9, 0.4, 0.5, 0.9}, 1.3, eval_),
+      makePath(10, {0.95, 0.2, 0.9}, 0.3, eval_)};
+  const auto r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.path_index, 0u);
+  EXPECT_EQ(r.barrier_index, 2u);
+  EXPECT_EQ(r.frontiers_beyond, std::vector<NodeId>{NodeId(5)});
+  EXPECT_NE(r.reason.find("penalized at node 3"), std::string::npos) << r.reason;
+}
+
+TEST_F(DetectorTest, NoPathWhenNothingIsConfidentOrValuable) {
+  const DeploymentDetector d(DeploymentDetectorConfig{});
+  EXPECT_EQ(d.decideOnce({}).decision, Decision::kNoPath);
+  EXPECT_EQ(d.decideOnce({makePath(0, {0.9, 0.3, 0.9}, 0.2, eval_)}).decision, Decision::kNoPath);
+}
+
+TEST_F(DetectorTest, HysteresisNeedsConsecutiveCyclesToSwitch) {
+  DeploymentDetectorConfig dc;
+  dc.hysteresis_cycles = 3;
+  const auto good = makePath(0, {0.95, 0.95, 0.95}, 1.0, eval_);
+  const auto blocked = makePath(10, {0.95, 0.9, 0.3, 0.9}, 1.5, eval_);
+  const std::vector<EvaluatedPath> both = {good, blocked};
+  const std::vector<EvaluatedPath> only_blocked = {blocked};
+
+  // Leaving "no path" needs no confirmation.
+  DeploymentDetector a(dc);
+  EXPECT_EQ(a.update(both).decision, Decision::kExplore);
+  // A decision that this cycle's paths cannot support any more is left at once.
+  EXPECT_EQ(a.update(only_blocked).decision, Decision::kDeploy);
+
+  // A decision that can still be held changes only after 3 consecutive cycles agree.
+  DeploymentDetector b(dc);
+  EXPECT_EQ(b.update(only_blocked).decision, Decision::kDeploy);
+  const auto held = b.update(both);
+  EXPECT_EQ(held.decision, Decision::kDeploy);
+  EXPECT_NE(held.reason.find("(held; 'explore' seen 1/3 cycles)"), std::string::npos)
+      << held.reason;
+  EXPECT_EQ(b.update(both).decision, Decision::kDeploy);
+  EXPECT_EQ(b.update(only_blocked).decision, Decision::kDeploy);  // the streak is broken
+  EXPECT_EQ(b.update(both).decision, Decision::kDeploy);
+  EXPECT_EQ(b.update(both).decision, Decision::kDeploy);
+  EXPECT_EQ(b.update(both).decision, Decision::kExplore);  // third consecutive cycle
+  EXPECT_EQ(b.current(), Decision::kExplore);
+}
+
+}  // namespace
+}  // namespace me
