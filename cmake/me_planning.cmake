@@ -3,8 +3,13 @@ add_library(me_planning
   src/planning/confidence.cpp
   src/planning/deployment_detector.cpp
   src/planning/dtw.cpp
+  src/planning/gain_evaluator.cpp
   src/planning/graph_search.cpp
+  src/planning/hierarchical_planner.cpp
+  src/planning/indexed_graph.cpp
+  src/planning/local_graph.cpp
   src/planning/path_clustering.cpp
+  src/planning/point_index.cpp
   src/planning/volumetric_gain.cpp)
 target_link_libraries(me_planning PUBLIC me_common)
 
@@ -13,6 +18,7 @@ me_add_gtest(test_planning
   test/planning/test_dtw_clustering.cpp
   test/planning/test_confidence_gain.cpp
   test/planning/test_deployment_detector.cpp
+  test/planning/test_hierarchical_planner.cpp
   LIBS me_planning)
 
 install(TARGETS me_planning

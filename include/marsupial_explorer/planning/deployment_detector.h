@@ -25,7 +25,7 @@ struct EvaluatedPath {
 };
 
 struct DeploymentDetectorConfig {
-  double go_threshold = 0.8;  //!< a path with Π_C >= this (and not penalized) may be followed
+  double go_threshold = 0.9;  //!< a path with Π_C >= this (and not penalized) may be followed
   double phi_deploy = 0.8;    //!< frontier gain beyond a barrier that makes deployment worth it
   //! utility of a confident path = w_confidence·Π_C + w_gain·max frontier Φ − w_length·length_m
   double w_confidence = 1.0;

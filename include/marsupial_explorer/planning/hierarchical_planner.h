@@ -1,0 +1,82 @@
+// One planning cycle of the hierarchical graph planner (paper §III-C): G_L → gains and frontiers
+// → Dijkstra → G_PW → Dijkstra → DTW clustering → G_C → node and path confidence (eqs. 7–8) →
+// follow a confident path or declare a deployment zone. Not thread-safe (keeps caches, the
+// sampler and the decision state between cycles).
+#pragma once
+
+#include "marsupial_explorer/common/navigation_graph.h"
+#include "marsupial_explorer/planning/confidence.h"
+#include "marsupial_explorer/planning/deployment_detector.h"
+#include "marsupial_explorer/planning/gain_evaluator.h"
+#include "marsupial_explorer/planning/local_graph.h"
+#include "marsupial_explorer/planning/path_clustering.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace me {
+
+struct HierarchicalPlannerConfig {
+  PlannerMode mode = PlannerMode::kGround;
+  LocalGraphConfig local_graph;
+  GainEvaluatorConfig gain;
+  PathClusteringConfig clustering;
+  ConfidenceConfig confidence;
+  DeploymentDetectorConfig deployment;
+  double footprint_length_m = 0.99;  //!< l of the bounding box B_G (Husky) [m]
+  double footprint_width_m = 0.67;   //!< w of B_G [m]
+  double shortcut_radius_m = 3.0;    //!< G_PW: refined edges between path nodes this close [m]
+  int max_frontier_paths = 200;      //!< at most this many (highest-gain) frontiers get paths
+  //! candidate paths get intermediate nodes so consecutive footprints are at most this far apart
+  //! [m] (default: half the footprint length, so the footprints overlap)
+  double eval_spacing_m = 0.5;
+  void validate() const;  //!< also makes the sub-configs' modes agree with `mode`
+};
+
+struct PlannerTiming {
+  double local_graph_s = 0, gains_s = 0, dijkstra_s = 0, pathways_s = 0, clustering_s = 0,
+         confidence_s = 0, total_s = 0;
+};
+
+struct PlanResult {
+  IndexedGraph local;                //!< G_L, with gains and frontier flags
+  IndexedGraph pathways;             //!< G_PW
+  IndexedGraph candidate;            //!< G_C, with T^g, T^s and C(n) on its nodes
+  std::vector<EvaluatedPath> paths;  //!< one candidate path per cluster, root first
+  DecisionResult decision;
+  std::optional<DeploymentZone> deployment;  //!< set when decision == kDeploy
+  std::size_t frontier_count = 0;
+  PlannerTiming timing;
+
+  /// The candidate paths as message-ready values.
+  std::vector<CandidatePath> candidatePaths() const;
+};
+
+class HierarchicalPlanner {
+ public:
+  explicit HierarchicalPlanner(const HierarchicalPlannerConfig& config);
+
+  /// Plans from `robot`. `terrain` is required in ground mode, ignored in aerial mode.
+  PlanResult plan(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume);
+
+  const HierarchicalPlannerConfig& config() const { return config_; }
+  const GainEvaluator& gainEvaluator() const { return gains_; }
+
+ private:
+  IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
+                             const VolumetricMap& volume, std::vector<std::size_t>* pw_frontiers);
+  void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
+                    IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
+
+  HierarchicalPlannerConfig config_;
+  LocalGraphBuilder local_builder_;
+  GainEvaluator gains_;
+  ConfidenceEvaluator confidence_;
+  DeploymentDetector detector_;
+  std::uint64_t next_node_id_ = 1;
+  std::uint64_t next_zone_id_ = 1;
+  std::optional<ZoneId> zone_id_;  //!< kept while the deploy decision holds
+};
+
+}  // namespace me

@@ -1,0 +1,50 @@
+// Builds the local graph G_L (paper §III-C): nodes sampled in a box around the robot — on the
+// terrain surface (ground mode) or in free 3D space (aerial mode) — joined to kd-tree neighbours
+// by collision-free edges. Root (index 0) = the robot's state. Not thread-safe (owns an RNG).
+#pragma once
+
+#include "marsupial_explorer/planning/indexed_graph.h"
+#include "marsupial_explorer/planning/map_interfaces.h"
+
+#include <cstdint>
+#include <random>
+
+namespace me {
+
+struct LocalGraphConfig {
+  PlannerMode mode = PlannerMode::kGround;
+  double half_extent_xy_m = 10.0;   //!< the local box is 2·this wide in x and y [m]
+  double half_extent_z_m = 3.0;     //!< and 2·this tall around the robot [m]
+  int max_nodes = 600;              //!< nodes in G_L besides the root
+  int attempts_per_node = 6;        //!< sampling attempts = this · max_nodes
+  double min_node_spacing_m = 0.4;  //!< closer samples are rejected [m]
+  double neighbour_radius_m = 1.6;  //!< kd-tree radius for edges [m]
+  int max_neighbours = 10;          //!< per node
+  double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
+  double node_height_m = 0.6;       //!< ground: node (body centre) height above the terrain [m]
+  double max_edge_slope_rad = 0.9;  //!< ground: steepest edge (rise over run) kept [rad]
+  std::uint32_t seed = 1;           //!< sampling seed (deterministic graphs)
+  void validate() const;
+};
+
+class LocalGraphBuilder {
+ public:
+  explicit LocalGraphBuilder(const LocalGraphConfig& config);
+
+  /// Samples G_L around `robot`. `terrain` is required in ground mode (may be null in aerial
+  /// mode). Node ids are taken from *next_id, which is advanced.
+  IndexedGraph build(const PlanarPose& robot, const TerrainMap* terrain,
+                     const VolumetricMap& volume, std::uint64_t* next_id);
+  const LocalGraphConfig& config() const { return config_; }
+  /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad).
+  bool edgeAllowed(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
+
+ private:
+  bool sample(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume,
+              Vec3d* out);
+
+  LocalGraphConfig config_;
+  std::mt19937 rng_;
+};
+
+}  // namespace me

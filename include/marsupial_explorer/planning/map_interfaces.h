@@ -1,0 +1,52 @@
+// What the planner asks of the maps (paper §III-C): the 2.5D terrain map M^G for ground height and
+// T^g under a footprint, and the 3D map M^V (the TSDF) for frustum counts, T^s under a footprint
+// and collision checks. Implementations must allow concurrent const calls.
+#pragma once
+
+#include "marsupial_explorer/common/traversability_grid.h"
+#include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/planning/volumetric_gain.h"
+
+#include <cstdint>
+#include <optional>
+
+namespace me {
+
+/// A pose on the terrain: position and heading (the paper's ζ = (x, y, z, ψ)).
+struct PlanarPose {
+  Vec3d position = Vec3d::Zero();
+  double yaw = 0.0;
+};
+
+class TerrainMap {
+ public:
+  virtual ~TerrainMap() = default;
+  /// Height [m] of the terrain surface at (x, y) nearest below-or-at `z_hint` + a step (multi-level
+  /// aware); nullopt where unknown.
+  virtual std::optional<double> groundHeight(double x, double y, double z_hint) const = 0;
+  /// T^g statistics of the cells under the footprint rectangle (paper §III-A).
+  virtual FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
+                                            double width_m) const = 0;
+};
+
+class VolumetricMap {
+ public:
+  virtual ~VolumetricMap() = default;
+  /// Unknown / free / occupied voxel counts in the sensor frustum of a sensor at `T_W_S`.
+  virtual FrustumCounts frustumCounts(const Transform& T_W_S) const = 0;
+  /// T^s_avg of occupied voxels whose centres project into the footprint, within a band below
+  /// the pose's z (paper's V_P^occ).
+  virtual FootprintStats semanticFootprint(const PlanarPose& pose, double length_m,
+                                           double width_m) const = 0;
+  /// True when a sphere of `radius_m` at `p` is clear of occupied (and, if the map says so,
+  /// unknown) space.
+  virtual bool isFree(const Vec3d& p, double radius_m) const = 0;
+  /// True when the capsule of `radius_m` around segment a–b is clear.
+  virtual bool isSegmentFree(const Vec3d& a, const Vec3d& b, double radius_m) const = 0;
+  /// A number that changes whenever any voxel within `radius_m` of `center` changes; lets the
+  /// planner reuse gains whose frustum did not change. A map without such tracking returns a new
+  /// value on every call (no caching).
+  virtual std::uint64_t revision(const Vec3d& center, double radius_m) const = 0;
+};
+
+}  // namespace me

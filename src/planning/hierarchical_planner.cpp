@@ -1,0 +1,253 @@
+#include "marsupial_explorer/planning/hierarchical_planner.h"
+
+#include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/common/scoped_timer.h"
+#include "marsupial_explorer/planning/point_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace me {
+
+void HierarchicalPlannerConfig::validate() const {
+  local_graph.validate();
+  gain.validate();
+  clustering.validate();
+  confidence.validate();
+  deployment.validate();
+  check(footprint_length_m, GT, 0.0, "footprint_length_m");
+  check(footprint_width_m, GT, 0.0, "footprint_width_m");
+  check(shortcut_radius_m, GT, 0.0, "shortcut_radius_m");
+  check(max_frontier_paths, GT, 0, "max_frontier_paths");
+  check(eval_spacing_m, GT, 0.0, "eval_spacing_m");
+  if (local_graph.mode != mode) throw ConfigError("mode", "differs from local_graph.mode");
+}
+
+std::vector<CandidatePath> PlanResult::candidatePaths() const {
+  std::vector<CandidatePath> out;
+  for (const auto& p : paths) {
+    out.push_back(CandidatePath{p.node_ids, static_cast<float>(p.confidence.confidence),
+                                p.confidence.penalized});
+  }
+  return out;
+}
+
+namespace {
+HierarchicalPlannerConfig withMode(HierarchicalPlannerConfig c) {
+  c.local_graph.mode = c.mode;
+  return c;
+}
+double secondsSince(const ScopedTimer& t) { return t.elapsedS(); }
+}  // namespace
+
+HierarchicalPlanner::HierarchicalPlanner(const HierarchicalPlannerConfig& config)
+    : config_(withMode(config)),
+      local_builder_(config_.local_graph),
+      gains_(config_.gain),
+      confidence_(config_.confidence),
+      detector_(config_.deployment) {
+  config_.validate();
+}
+
+IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
+                                                const std::vector<std::size_t>& frontiers,
+                                                const VolumetricMap& volume,
+                                                std::vector<std::size_t>* pw_frontiers) {
+  const ShortestPathTree tree = shortestPaths(local.graph, 0);
+  IndexedGraph pw;
+  std::unordered_map<std::size_t, std::size_t> to_pw;
+  std::unordered_set<std::uint64_t> edges;
+  auto pairKey = [](std::size_t a, std::size_t b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+  };
+  auto pwIndex = [&](std::size_t v) {
+    const auto it = to_pw.find(v);
+    if (it != to_pw.end()) return it->second;
+    const std::size_t k = pw.addNode(local.nodes[v]);
+    to_pw.emplace(v, k);
+    return k;
+  };
+  pwIndex(0);  // the root stays index 0
+  for (std::size_t f : frontiers) {
+    const auto path = tree.pathTo(f);
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const std::size_t a = pwIndex(path[i - 1]), b = pwIndex(path[i]);
+      if (edges.insert(pairKey(a, b)).second) pw.addEdge(a, b);
+    }
+    pw_frontiers->push_back(pwIndex(f));
+  }
+  // Refined edges: shortcuts between path nodes, re-checked against the map.
+  std::vector<Vec3d> positions;
+  for (const auto& n : pw.nodes) positions.push_back(n.position);
+  const PointIndex index(positions);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    for (std::size_t j : index.radiusSearch(positions[i], config_.shortcut_radius_m, 32)) {
+      if (j == i || !edges.insert(pairKey(i, j)).second) continue;
+      if (local_builder_.edgeAllowed(positions[i], positions[j], volume)) pw.addEdge(i, j);
+    }
+  }
+  return pw;
+}
+
+void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* terrain,
+                                       const VolumetricMap& volume, IndexedGraph* candidate,
+                                       const std::vector<std::size_t>& candidate_index) {
+  const std::size_t n = path->positions.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    GraphNode& node = candidate->nodes[candidate_index[k]];
+    // The footprint is yawed along the path (towards the next node; the last keeps the heading).
+    Vec3d d = Vec3d::UnitX();
+    if (k + 1 < n) {
+      d = path->positions[k + 1] - path->positions[k];
+    } else if (n > 1) {
+      d = path->positions[k] - path->positions[k - 1];
+    }
+    node.yaw = std::atan2(d.y(), d.x());
+    double c;
+    if (config_.mode == PlannerMode::kGround) {
+      const PlanarPose pose{node.position, node.yaw};
+      node.trav_geometric =
+          terrain->geometricFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
+              .trav_avg;
+      node.trav_semantic =
+          volume.semanticFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
+              .trav_avg;
+      c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
+    } else {
+      c = confidence_.nodeConfidence(1.0, 1.0, node.volumetric_gain);  // flight ignores terrain
+    }
+    node.confidence = static_cast<float>(c);
+    path->node_confidence.push_back(c);
+  }
+  path->confidence = config_.mode == PlannerMode::kGround
+                         ? confidence_.pathConfidence(path->node_confidence)
+                         : PathConfidence{1.0, false, PathConfidence::kNone};
+}
+
+PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
+                                     const VolumetricMap& volume) {
+  const ScopedTimer total(nullptr);
+  PlanResult r;
+  ScopedTimer stage(nullptr);
+  r.local = local_builder_.build(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr,
+                                 volume, &next_node_id_);
+  r.timing.local_graph_s = secondsSince(stage);
+
+  const ScopedTimer gain_timer(nullptr);
+  std::vector<std::size_t> frontiers;
+  for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
+    GraphNode& node = r.local.nodes[i];
+    node.volumetric_gain = static_cast<float>(gains_.gain(node.position, node.yaw, volume));
+    node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
+  }
+  r.timing.gains_s = secondsSince(gain_timer);
+
+  const ScopedTimer dijkstra_timer(nullptr);
+  const ShortestPathTree tree = shortestPaths(r.local.graph, 0);
+  for (std::size_t i = 1; i < r.local.nodes.size(); ++i) {
+    if (r.local.nodes[i].is_frontier && tree.reachable(i)) frontiers.push_back(i);
+  }
+  r.frontier_count = frontiers.size();
+  std::stable_sort(frontiers.begin(), frontiers.end(), [&](std::size_t a, std::size_t b) {
+    return r.local.nodes[a].volumetric_gain > r.local.nodes[b].volumetric_gain;
+  });
+  if (frontiers.size() > static_cast<std::size_t>(config_.max_frontier_paths)) {
+    frontiers.resize(config_.max_frontier_paths);
+  }
+  r.timing.dijkstra_s = secondsSince(dijkstra_timer);
+
+  const ScopedTimer pw_timer(nullptr);
+  std::vector<std::size_t> pw_frontiers;
+  r.pathways = buildPathways(r.local, frontiers, volume, &pw_frontiers);
+  const ShortestPathTree pw_tree = shortestPaths(r.pathways.graph, 0);
+  std::vector<std::vector<std::size_t>> pw_paths;
+  std::vector<Path3d> shapes;
+  std::vector<double> scores;
+  for (std::size_t f : pw_frontiers) {
+    auto path = pw_tree.pathTo(f);
+    if (path.size() < 2) continue;
+    Path3d shape;
+    for (std::size_t v : path) shape.push_back(r.pathways.nodes[v].position);
+    scores.push_back(r.pathways.nodes[f].volumetric_gain -
+                     config_.deployment.w_length * pw_tree.distance[f]);
+    shapes.push_back(std::move(shape));
+    pw_paths.push_back(std::move(path));
+  }
+  r.timing.pathways_s = secondsSince(pw_timer);
+
+  const ScopedTimer cluster_timer(nullptr);
+  const auto clusters = clusterPaths(shapes, scores, config_.clustering);
+  r.timing.clustering_s = secondsSince(cluster_timer);
+
+  const ScopedTimer confidence_timer(nullptr);
+  std::unordered_map<std::size_t, std::size_t> to_c;  // G_PW index → G_C index
+  std::unordered_set<std::uint64_t> c_edges;
+  for (const auto& cluster : clusters) {
+    const auto& path = pw_paths[cluster.representative];
+    EvaluatedPath ep;
+    std::vector<std::size_t> c_index;
+    auto append = [&](std::size_t c) {
+      const GraphNode& node = r.candidate.nodes[c];
+      if (!c_index.empty()) {
+        const std::size_t a = c_index.back();
+        const std::uint64_t key =
+            (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
+        if (c_edges.insert(key).second) r.candidate.addEdge(a, c);
+      }
+      c_index.push_back(c);
+      ep.node_ids.push_back(node.id);
+      ep.positions.push_back(node.position);
+      ep.node_gain.push_back(node.volumetric_gain);
+      ep.is_frontier.push_back(node.is_frontier);
+    };
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const GraphNode& pw_node = r.pathways.nodes[path[k]];
+      if (k > 0) {
+        // Long (refined) edges get intermediate nodes so that no stretch of terrain between two
+        // footprints goes unevaluated (paper eq. 7 is evaluated per node).
+        const Vec3d a = r.pathways.nodes[path[k - 1]].position, b = pw_node.position;
+        const int pieces = static_cast<int>(std::ceil((b - a).norm() / config_.eval_spacing_m));
+        for (int i = 1; i < pieces; ++i) {
+          GraphNode mid;
+          mid.id = NodeId(next_node_id_++);
+          mid.position = a + (b - a) * (static_cast<double>(i) / pieces);
+          mid.yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
+          mid.volumetric_gain = static_cast<float>(gains_.gain(mid.position, mid.yaw, volume));
+          append(r.candidate.addNode(mid));
+        }
+      }
+      auto it = to_c.find(path[k]);
+      if (it == to_c.end()) it = to_c.emplace(path[k], r.candidate.addNode(pw_node)).first;
+      append(it->second);
+    }
+    ep.length_m = pw_tree.distance[path.back()];
+    evaluatePath(&ep, terrain, volume, &r.candidate, c_index);
+    r.paths.push_back(std::move(ep));
+  }
+  r.timing.confidence_s = secondsSince(confidence_timer);
+
+  r.decision = detector_.update(r.paths);
+  if (r.decision.decision == Decision::kDeploy) {
+    if (!zone_id_) zone_id_ = ZoneId(next_zone_id_++);
+    const EvaluatedPath& p = r.paths[r.decision.path_index];
+    DeploymentZone zone;
+    zone.id = *zone_id_;
+    zone.position = p.positions[r.decision.barrier_index];
+    const std::size_t next = std::min(r.decision.barrier_index + 1, p.positions.size() - 1);
+    const Vec3d d = p.positions[next] - p.positions[r.decision.barrier_index];
+    zone.orientation = Quatd(
+        Eigen::AngleAxisd(d.head<2>().norm() > 0 ? std::atan2(d.y(), d.x()) : 0.0, Vec3d::UnitZ()));
+    zone.path_confidence = static_cast<float>(p.confidence.confidence);
+    zone.frontier_ids = r.decision.frontiers_beyond;
+    zone.reason = r.decision.reason;
+    r.deployment = zone;
+  } else {
+    zone_id_.reset();
+  }
+  r.timing.total_s = secondsSince(total);
+  return r;
+}
+
+}  // namespace me

@@ -1,0 +1,125 @@
+#include "marsupial_explorer/planning/local_graph.h"
+
+#include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/planning/point_index.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace me {
+
+void LocalGraphConfig::validate() const {
+  check(half_extent_xy_m, GT, 0.0, "half_extent_xy_m");
+  check(half_extent_z_m, GT, 0.0, "half_extent_z_m");
+  check(max_nodes, GT, 0, "max_nodes");
+  check(attempts_per_node, GE, 1, "attempts_per_node");
+  check(min_node_spacing_m, GT, 0.0, "min_node_spacing_m");
+  check(neighbour_radius_m, GT, min_node_spacing_m, "neighbour_radius_m");
+  check(max_neighbours, GE, 1, "max_neighbours");
+  check(collision_radius_m, GT, 0.0, "collision_radius_m");
+  check(node_height_m, GT, 0.0, "node_height_m");
+  checkInRange(max_edge_slope_rad, 0.0, M_PI / 2, "max_edge_slope_rad");
+}
+
+LocalGraphBuilder::LocalGraphBuilder(const LocalGraphConfig& config)
+    : config_(config), rng_(config.seed) {
+  config_.validate();
+}
+
+bool LocalGraphBuilder::sample(const PlanarPose& robot, const TerrainMap* terrain,
+                               const VolumetricMap& volume, Vec3d* out) {
+  std::uniform_real_distribution<double> uxy(-config_.half_extent_xy_m, config_.half_extent_xy_m);
+  std::uniform_real_distribution<double> uz(-config_.half_extent_z_m, config_.half_extent_z_m);
+  const Vec3d p = robot.position + Vec3d(uxy(rng_), uxy(rng_), uz(rng_));
+  if (config_.mode == PlannerMode::kGround) {
+    // A random height hint samples every level (tunnel floor, stairs, a gallery above).
+    const auto ground = terrain->groundHeight(p.x(), p.y(), p.z());
+    if (!ground || std::abs(*ground - robot.position.z()) > config_.half_extent_z_m) return false;
+    *out = Vec3d(p.x(), p.y(), *ground + config_.node_height_m);
+  } else {
+    *out = p;
+  }
+  return volume.isFree(*out, config_.collision_radius_m);
+}
+
+bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b,
+                                    const VolumetricMap& volume) const {
+  if (config_.mode == PlannerMode::kGround) {
+    const double run = (b - a).head<2>().norm();
+    if (std::atan2(std::abs(b.z() - a.z()), run) > config_.max_edge_slope_rad) return false;
+  }
+  return volume.isSegmentFree(a, b, config_.collision_radius_m);
+}
+
+IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap* terrain,
+                                      const VolumetricMap& volume, std::uint64_t* next_id) {
+  if (config_.mode == PlannerMode::kGround && terrain == nullptr) {
+    throw std::invalid_argument("LocalGraphBuilder: ground mode needs a terrain map");
+  }
+  IndexedGraph g;
+  GraphNode root;
+  root.id = NodeId((*next_id)++);
+  root.position = robot.position;
+  root.yaw = robot.yaw;
+  if (config_.mode == PlannerMode::kGround) {
+    // The root sits at node height above the terrain under the robot, like every other node.
+    const auto ground = terrain->groundHeight(robot.position.x(), robot.position.y(),
+                                              robot.position.z() + config_.node_height_m);
+    if (ground) root.position.z() = *ground + config_.node_height_m;
+  }
+  g.addNode(root);
+
+  // Spacing test on a hash grid of cell = spacing: only the 27 neighbouring cells are checked.
+  const double cell = config_.min_node_spacing_m;
+  auto key = [cell](const Vec3d& p) {
+    const Eigen::Vector3i k = (p / cell).array().floor().cast<int>();
+    return (static_cast<std::uint64_t>(k.x() & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(k.y() & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(k.z() & 0x1FFFFF);
+  };
+  std::unordered_multimap<std::uint64_t, std::size_t> buckets;
+  auto tooClose = [&](const Vec3d& p) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto range = buckets.equal_range(key(p + cell * Vec3d(dx, dy, dz)));
+          for (auto it = range.first; it != range.second; ++it) {
+            if ((g.nodes[it->second].position - p).norm() < cell) return true;
+          }
+        }
+    return false;
+  };
+  buckets.emplace(key(root.position), 0);
+
+  const int attempts = config_.attempts_per_node * config_.max_nodes;
+  for (int i = 0; i < attempts && static_cast<int>(g.nodes.size()) <= config_.max_nodes; ++i) {
+    Vec3d p;
+    if (!sample(robot, terrain, volume, &p) || tooClose(p)) continue;
+    GraphNode n;
+    n.id = NodeId((*next_id)++);
+    n.position = p;
+    n.yaw = std::atan2(p.y() - robot.position.y(), p.x() - robot.position.x());
+    buckets.emplace(key(p), g.addNode(n));
+  }
+
+  std::vector<Vec3d> positions;
+  positions.reserve(g.nodes.size());
+  for (const auto& n : g.nodes) positions.push_back(n.position);
+  const PointIndex index(positions);
+  std::unordered_set<std::uint64_t> tried;  // undirected pairs already checked
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    for (std::size_t j : index.radiusSearch(positions[i], config_.neighbour_radius_m,
+                                            static_cast<std::size_t>(config_.max_neighbours) + 1)) {
+      if (j == i) continue;
+      const std::uint64_t pair =
+          (static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j);
+      if (!tried.insert(pair).second) continue;
+      if (edgeAllowed(positions[i], positions[j], volume)) g.addEdge(i, j);
+    }
+  }
+  return g;
+}
+
+}  // namespace me
