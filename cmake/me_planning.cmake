@@ -4,12 +4,14 @@ add_library(me_planning
   src/planning/deployment_detector.cpp
   src/planning/dtw.cpp
   src/planning/gain_evaluator.cpp
+  src/planning/global_graph.cpp
   src/planning/graph_search.cpp
   src/planning/hierarchical_planner.cpp
   src/planning/indexed_graph.cpp
   src/planning/local_graph.cpp
   src/planning/path_clustering.cpp
   src/planning/point_index.cpp
+  src/planning/unified_graph.cpp
   src/planning/volumetric_gain.cpp)
 target_link_libraries(me_planning PUBLIC me_common)
 
@@ -19,6 +21,7 @@ me_add_gtest(test_planning
   test/planning/test_confidence_gain.cpp
   test/planning/test_deployment_detector.cpp
   test/planning/test_hierarchical_planner.cpp
+  test/planning/test_global_graph.cpp
   LIBS me_planning)
 
 install(TARGETS me_planning

@@ -3,6 +3,7 @@
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/scoped_timer.h"
 #include "marsupial_explorer/planning/point_index.h"
+#include "marsupial_explorer/planning/unified_graph.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,12 +12,27 @@
 
 namespace me {
 
+const char* plannerStatusName(PlannerStatus s) {
+  switch (s) {
+    case PlannerStatus::kExploring:
+      return "exploring";
+    case PlannerStatus::kDeployment:
+      return "deployment";
+    case PlannerStatus::kRepositioning:
+      return "repositioning";
+    case PlannerStatus::kComplete:
+      return "complete";
+  }
+  return "unknown";
+}
+
 void HierarchicalPlannerConfig::validate() const {
   local_graph.validate();
   gain.validate();
   clustering.validate();
   confidence.validate();
   deployment.validate();
+  global_graph.validate();
   check(footprint_length_m, GT, 0.0, "footprint_length_m");
   check(footprint_width_m, GT, 0.0, "footprint_width_m");
   check(shortcut_radius_m, GT, 0.0, "shortcut_radius_m");
@@ -47,7 +63,8 @@ HierarchicalPlanner::HierarchicalPlanner(const HierarchicalPlannerConfig& config
       local_builder_(config_.local_graph),
       gains_(config_.gain),
       confidence_(config_.confidence),
-      detector_(config_.deployment) {
+      detector_(config_.deployment),
+      global_(config_.global_graph) {
   config_.validate();
 }
 
@@ -124,6 +141,38 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
   path->confidence = config_.mode == PlannerMode::kGround
                          ? confidence_.pathConfidence(path->node_confidence)
                          : PathConfidence{1.0, false, PathConfidence::kNone};
+}
+
+void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume,
+                                            PlanResult* r) {
+  global_.addRobotPosition(robot.position, &next_node_id_);
+  global_.revalidate([&](const GraphNode& n) { return gains_.gain(n.position, n.yaw, volume); });
+  std::vector<GraphNode> frontiers;
+  for (const auto& n : r->local.nodes) {
+    if (n.is_frontier) frontiers.push_back(n);
+  }
+  global_.addFrontiers(frontiers);
+  switch (r->decision.decision) {
+    case Decision::kExplore:
+      r->status = PlannerStatus::kExploring;
+      break;
+    case Decision::kDeploy:
+      r->status = PlannerStatus::kDeployment;
+      break;
+    case Decision::kNoPath:
+      r->repositioning = global_.repositioningPath(robot.position, config_.deployment.w_length);
+      r->status = r->repositioning ? PlannerStatus::kRepositioning : PlannerStatus::kComplete;
+      break;
+  }
+}
+
+std::optional<NavigationGraph> HierarchicalPlanner::unifiedGraph(const PlanResult& result,
+                                                                 const Header& header) const {
+  if (result.decision.decision != Decision::kDeploy ||
+      result.decision.path_index >= result.paths.size()) {
+    return std::nullopt;
+  }
+  return buildUnifiedGraph(result.paths[result.decision.path_index], global_, header);
 }
 
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
@@ -246,6 +295,7 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   } else {
     zone_id_.reset();
   }
+  updateGlobalGraph(robot, volume, &r);
   r.timing.total_s = secondsSince(total);
   return r;
 }

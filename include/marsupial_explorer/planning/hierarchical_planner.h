@@ -8,6 +8,7 @@
 #include "marsupial_explorer/planning/confidence.h"
 #include "marsupial_explorer/planning/deployment_detector.h"
 #include "marsupial_explorer/planning/gain_evaluator.h"
+#include "marsupial_explorer/planning/global_graph.h"
 #include "marsupial_explorer/planning/local_graph.h"
 #include "marsupial_explorer/planning/path_clustering.h"
 
@@ -24,6 +25,7 @@ struct HierarchicalPlannerConfig {
   PathClusteringConfig clustering;
   ConfidenceConfig confidence;
   DeploymentDetectorConfig deployment;
+  GlobalGraphConfig global_graph;
   double footprint_length_m = 0.99;  //!< l of the bounding box B_G (Husky) [m]
   double footprint_width_m = 0.67;   //!< w of B_G [m]
   double shortcut_radius_m = 3.0;    //!< G_PW: refined edges between path nodes this close [m]
@@ -39,6 +41,10 @@ struct PlannerTiming {
          confidence_s = 0, total_s = 0;
 };
 
+/// What the robot is doing after a cycle (published as the planner's `status`).
+enum class PlannerStatus { kExploring, kDeployment, kRepositioning, kComplete };
+const char* plannerStatusName(PlannerStatus s);
+
 struct PlanResult {
   IndexedGraph local;                //!< G_L, with gains and frontier flags
   IndexedGraph pathways;             //!< G_PW
@@ -46,6 +52,8 @@ struct PlanResult {
   std::vector<EvaluatedPath> paths;  //!< one candidate path per cluster, root first
   DecisionResult decision;
   std::optional<DeploymentZone> deployment;  //!< set when decision == kDeploy
+  PlannerStatus status = PlannerStatus::kComplete;
+  std::optional<Path3d> repositioning;  //!< kRepositioning: path to the best global frontier
   std::size_t frontier_count = 0;
   PlannerTiming timing;
 
@@ -62,10 +70,14 @@ class HierarchicalPlanner {
 
   const HierarchicalPlannerConfig& config() const { return config_; }
   const GainEvaluator& gainEvaluator() const { return gains_; }
+  const GlobalGraph& globalGraph() const { return global_; }
+  /// The unified graph of a cycle that declared a deployment (paper §IV-B); nullopt otherwise.
+  std::optional<NavigationGraph> unifiedGraph(const PlanResult& result, const Header& header) const;
 
  private:
   IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
                              const VolumetricMap& volume, std::vector<std::size_t>* pw_frontiers);
+  void updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume, PlanResult* r);
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
 
@@ -74,6 +86,7 @@ class HierarchicalPlanner {
   GainEvaluator gains_;
   ConfidenceEvaluator confidence_;
   DeploymentDetector detector_;
+  GlobalGraph global_;
   std::uint64_t next_node_id_ = 1;
   std::uint64_t next_zone_id_ = 1;
   std::optional<ZoneId> zone_id_;  //!< kept while the deploy decision holds
