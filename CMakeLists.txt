@@ -68,6 +68,8 @@ catkin_package(
 # Core libraries (no ROS) see only include/ and Eigen; ROS targets add catkin's paths with
 # me_use_ros(<target>), so a ROS header in core code fails to compile as well as the CI check.
 include_directories(include)
+# OpenCV and OctoMap headers appear in the semantics and TSDF public headers.
+include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 function(me_use_ros target)
   target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${target} ${catkin_LIBRARIES})

@@ -17,7 +17,6 @@ if(TARGET test_ros_conversions)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest_gtest(test_graph_visualizer_ros test/rostest/graph_visualizer.test
     test/rostest/test_graph_visualizer.cpp)
   target_link_libraries(test_graph_visualizer_ros me_ros)

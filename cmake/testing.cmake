@@ -2,6 +2,9 @@
 #   me_add_gtest(<name> <sources...> LIBS <targets...>)   a gtest that needs no roscore
 #   me_add_benchmark(<name> <sources...> LIBS <targets...>)  Google Benchmark program in bench/
 find_package(benchmark QUIET)
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+endif()
 
 function(me_add_gtest name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
