@@ -1,0 +1,84 @@
+// Composite world features (tunnels with rough walls, stairs) built from primitives, and the
+// deterministic random numbers they use. Not thread-safe (one builder per world).
+#pragma once
+
+#include "marsupial_explorer/sim/world.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace me {
+
+/// SplitMix64: a tiny, portable, seedable generator (same numbers on every platform).
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Standard normal (Box-Muller, one value per call).
+  double normal();
+  /// Approximately standard normal and cheap: the centred sum of four 16-bit uniforms
+  /// (Irwin-Hall, n = 4, scaled to unit variance; |value| < 3.47).
+  double approxNormal() {
+    const std::uint64_t r = next();
+    const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) +
+                                           ((r >> 32) & 0xFFFF) + (r >> 48)) *
+                       (1.0 / 65536.0);
+    return (sum - 2.0) * 1.7320508075688772;
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// A tunnel along a polyline of floor centre points.
+struct TunnelSpec {
+  std::string name;
+  std::vector<Vec3d> points;      //!< floor centreline [m]
+  double width_m = 4.0;           //!< wall to wall [m]
+  double height_m = 3.0;          //!< floor to ceiling [m]
+  double wall_roughness_m = 0.0;  //!< largest protrusion of the wall blocks [m]
+  Material floor = Material::kDirt;
+  Material walls = Material::kRock;
+};
+
+/// A straight flight of stairs rising along yaw from `start` (centre of the first riser's foot).
+struct StairsSpec {
+  Vec3d start = Vec3d::Zero();
+  double yaw_rad = 0.0;
+  double rise_m = 0.18;
+  double run_m = 0.28;
+  int count = 10;
+  double width_m = 2.0;
+  double landing_m = 0.0;  //!< extra length of the top step [m]
+  Material material = Material::kConcrete;
+};
+
+class WorldBuilder {
+ public:
+  explicit WorldBuilder(World* world) : world_(world), rng_(1) {}
+  void setSeed(std::uint64_t seed) { rng_ = SplitMix64(seed * 0x2545F4914F6CDD1Dull + 17); }
+  World& world() { return *world_; }
+
+  /// One oriented box per segment, a cylinder at every vertex (rounded joints and dead ends) and,
+  /// with roughness, blocks protruding from the walls.
+  void addTunnel(const TunnelSpec& t);
+  /// One solid box per step.
+  void addStairs(const StairsSpec& s);
+
+ private:
+  void addWallBlocks(const TunnelSpec& t, const Vec3d& a, const Vec3d& b);
+
+  World* world_;
+  SplitMix64 rng_;
+};
+
+}  // namespace me

@@ -1,0 +1,102 @@
+#include "marsupial_explorer/sim/world_builder.h"
+
+#include <cmath>
+
+namespace me {
+
+double SplitMix64::normal() {
+  const double u1 = 1.0 - uniform();  // (0, 1]
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+namespace {
+
+// Orientation of a tunnel segment: x along the segment (pitched), y horizontal, z "up".
+Mat3d segmentRotation(const Vec3d& a, const Vec3d& b, double* length) {
+  const Vec3d d = b - a;
+  const double horizontal = std::hypot(d.x(), d.y());
+  *length = d.norm();
+  const double yaw = std::atan2(d.y(), d.x());
+  const double pitch = -std::atan2(d.z(), horizontal);  // +y rotation tips x downwards
+  return (Eigen::AngleAxisd(yaw, Vec3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3d::UnitY()))
+      .toRotationMatrix();
+}
+
+}  // namespace
+
+void WorldBuilder::addTunnel(const TunnelSpec& t) {
+  const double hw = 0.5 * t.width_m, hh = 0.5 * t.height_m;
+  for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+    const Vec3d& a = t.points[i];
+    const Vec3d& b = t.points[i + 1];
+    double length = 0.0;
+    const Mat3d R = segmentRotation(a, b, &length);
+    if (length < 1e-6) continue;
+    Primitive p;
+    p.kind = Primitive::Kind::kBox;
+    p.R_W_P = R;
+    p.half_m = Vec3d(0.5 * length, hw, hh);
+    p.center = 0.5 * (a + b) + R * Vec3d(0.0, 0.0, hh);
+    world_->addCarve(p, t.floor, t.walls);
+    if (t.wall_roughness_m > 0.0) addWallBlocks(t, a, b);
+  }
+  // Joint cylinders: at a change of pitch, a flat disc at the vertex height would sink below the
+  // rising floor and leave a step, so the disc is lifted to the highest adjacent floor.
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    double max_grade = 0.0;
+    for (std::size_t j : {i - 1, i + 1}) {
+      if (j >= t.points.size()) continue;  // i - 1 wraps for i = 0
+      const Vec3d d = t.points[j] - t.points[i];
+      const double horizontal = std::hypot(d.x(), d.y());
+      if (horizontal > 1e-9) max_grade = std::max(max_grade, std::abs(d.z()) / horizontal);
+    }
+    const double lift = hw * max_grade;
+    world_->addCarve(Primitive::cylinder(t.points[i] + Vec3d(0.0, 0.0, lift + hh), hw, hh), t.floor,
+                     t.walls);
+  }
+}
+
+void WorldBuilder::addWallBlocks(const TunnelSpec& t, const Vec3d& a, const Vec3d& b) {
+  double length = 0.0;
+  const Mat3d R = segmentRotation(a, b, &length);
+  const double hw = 0.5 * t.width_m;
+  const double keep_clear = hw + 0.5;  // no blocks in the mouths of joints and junctions
+  for (int side = -1; side <= 1; side += 2) {
+    double s = keep_clear + rng_.uniform(0.0, 0.5);
+    while (true) {
+      const double block_len = rng_.uniform(0.3, 1.0);
+      if (s + block_len > length - keep_clear) break;
+      const double depth = rng_.uniform(0.3, 1.0) * t.wall_roughness_m;
+      const double z0 = rng_.uniform(0.0, 0.5) * t.height_m;
+      const double z1 = std::min(t.height_m, z0 + rng_.uniform(0.3, 1.0) * t.height_m);
+      const double thickness = depth + 0.3;  // reaches into the rock behind the wall
+      Primitive p;
+      p.kind = Primitive::Kind::kBox;
+      p.R_W_P = R;
+      p.half_m = Vec3d(0.5 * block_len, 0.5 * thickness, 0.5 * (z1 - z0));
+      const double y = side * (hw - depth + 0.5 * thickness);
+      p.center = a + R * Vec3d(s + 0.5 * block_len, y, 0.5 * (z0 + z1));
+      world_->addSolid(p, t.walls);
+      s += block_len + rng_.uniform(0.1, 0.8);
+    }
+  }
+}
+
+void WorldBuilder::addStairs(const StairsSpec& s) {
+  const Mat3d R = Eigen::AngleAxisd(s.yaw_rad, Vec3d::UnitZ()).toRotationMatrix();
+  const double total = s.count * s.run_m + s.landing_m;
+  const double below = 0.2;  // steps reach into the floor so no gap opens under them
+  for (int i = 1; i <= s.count; ++i) {
+    const double x0 = (i - 1) * s.run_m;
+    const double top = i * s.rise_m;
+    Primitive p;
+    p.kind = Primitive::Kind::kBox;
+    p.R_W_P = R;
+    p.half_m = Vec3d(0.5 * (total - x0), 0.5 * s.width_m, 0.5 * (top + below));
+    p.center = s.start + R * Vec3d(0.5 * (x0 + total), 0.0, 0.5 * (top - below));
+    world_->addSolid(p, s.material);
+  }
+}
+
+}  // namespace me

@@ -1,0 +1,189 @@
+// World: ray casting against analytic shapes, occupancy and signed distance, the YAML format.
+#include "marsupial_explorer/sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+namespace me {
+namespace {
+
+// A 20 × 20 × 10 m room (floor z = 0) with a box and a pillar standing in it.
+World analyticRoom() {
+  return World::fromYamlString(R"(
+name: analytic
+start: {position: [0, 0, 0]}
+chambers:
+  - {min: [-10, -10, 0], max: [10, 10, 10], floor_material: asphalt}
+rubble:
+  - {shape: box, center: [5, 0, 1], size: [2, 2, 2], material: metal}
+  - {shape: pillar, center: [-5, 0, 0], radius_m: 1.0, height_m: 4.0}
+  - {shape: boulder, center: [0, 6, 2], radius_m: 1.5}
+)");
+}
+
+TEST(WorldRaycast, FloorPlaneWithinOneMillimetre) {
+  const World w = analyticRoom();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.9, -0.1);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3d o(0.0, -3.0, 1.5);
+    const Vec3d d = Vec3d(u(rng) + 0.5, u(rng), u(rng)).normalized();
+    const auto hit = w.raycast(o, d, 100.0);
+    ASSERT_TRUE(hit);
+    if (hit->primitive >= 0 && hit->normal_W.z() > 0.99) {
+      const double expected = -o.z() / d.z();  // plane z = 0
+      EXPECT_NEAR(hit->distance_m, expected, 1e-3);
+      EXPECT_EQ(hit->material, Material::kAsphalt);
+      EXPECT_EQ(hit->terrain_class, TerrainClass::kOptimal);
+    }
+  }
+}
+
+TEST(WorldRaycast, BoxFaceWithinOneMillimetre) {
+  const World w = analyticRoom();
+  const Vec3d o(0.0, 0.3, 1.2);
+  const auto hit = w.raycast(o, Vec3d(1.0, 0.1, 0.05), 100.0);
+  ASSERT_TRUE(hit);
+  const Vec3d d = Vec3d(1.0, 0.1, 0.05).normalized();
+  EXPECT_NEAR(hit->distance_m, 4.0 / d.x(), 1e-3);  // face x = 4
+  EXPECT_NEAR(hit->normal_W.x(), -1.0, 1e-9);
+  EXPECT_EQ(hit->material, Material::kMetal);
+}
+
+TEST(WorldRaycast, CylinderWithinOneMillimetre) {
+  const World w = analyticRoom();
+  for (double y0 : {0.0, 0.3, 0.7, -0.95}) {
+    const Vec3d o(0.0, y0, 2.0);
+    const auto hit = w.raycast(o, Vec3d(-1.0, 0.0, 0.0), 100.0);
+    ASSERT_TRUE(hit);
+    const double expected = 5.0 - std::sqrt(1.0 - y0 * y0);
+    EXPECT_NEAR(hit->distance_m, expected, 1e-3) << "y0 " << y0;
+    EXPECT_NEAR(hit->normal_W.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(hit->normal_W.y(), y0, 1e-6);
+  }
+}
+
+TEST(WorldRaycast, WallsCeilingAndRangeLimit) {
+  const World w = analyticRoom();
+  const auto up = w.raycast(Vec3d(0, 0, 1), Vec3d(0, 0, 1), 100.0);
+  ASSERT_TRUE(up);
+  EXPECT_NEAR(up->distance_m, 9.0, 1e-9);
+  EXPECT_NEAR(up->normal_W.z(), -1.0, 1e-9);
+  EXPECT_EQ(up->material, Material::kRock);
+  EXPECT_FALSE(w.raycast(Vec3d(0, 0, 1), Vec3d(0, 0, 1), 8.5));
+  const auto wall = w.raycast(Vec3d(0, -3, 1), Vec3d(0, -1, 0), 100.0);
+  ASSERT_TRUE(wall);
+  EXPECT_NEAR(wall->distance_m, 7.0, 1e-9);
+  // Starting inside matter: a hit at distance 0.
+  const auto inside = w.raycast(Vec3d(5, 0, 1), Vec3d(1, 0, 0), 10.0);
+  ASSERT_TRUE(inside);
+  EXPECT_EQ(inside->distance_m, 0.0);
+  EXPECT_FALSE(w.raycast(Vec3d(0, 0, 1), Vec3d::Zero(), 10.0));
+}
+
+TEST(WorldRaycast, GridAgreesWithNaiveOnShippedWorlds) {
+  for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain"}) {
+    const World w =
+        World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/" + name + ".yaml");
+    std::mt19937 rng(11);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Vec3d o = w.info().start_W + Vec3d(0.0, 0.0, 0.8);
+    for (int i = 0; i < 3000; ++i) {
+      const Vec3d d(n(rng), n(rng), n(rng));
+      const auto a = w.raycast(o, d, 60.0);
+      const auto b = w.raycastNaive(o, d, 60.0);
+      ASSERT_EQ(a.has_value(), b.has_value()) << name;
+      if (!a) continue;
+      EXPECT_NEAR(a->distance_m, b->distance_m, 1e-9) << name;
+      EXPECT_EQ(a->material, b->material) << name;
+    }
+  }
+}
+
+TEST(WorldQueries, OccupancyAndSignedDistance) {
+  const World w = analyticRoom();
+  EXPECT_FALSE(w.isOccupied(Vec3d(0, 0, 1)));
+  EXPECT_TRUE(w.isOccupied(Vec3d(5, 0, 1)));                       // in the box
+  EXPECT_TRUE(w.isOccupied(Vec3d(0, 0, -0.5)));                    // below the floor
+  EXPECT_TRUE(w.isOccupied(Vec3d(0, 50, 1)));                      // far outside
+  EXPECT_NEAR(w.signedDistance(Vec3d(0, 0, 1)), 1.0, 1e-9);        // floor below
+  EXPECT_NEAR(w.signedDistance(Vec3d(-5, 0, 6)), 2.0, 1e-9);       // pillar top at 4
+  EXPECT_NEAR(w.signedDistance(Vec3d(5, 0, 1.5)), -0.5, 1e-9);     // inside the box
+  EXPECT_NEAR(w.signedDistance(Vec3d(0, 0, -0.25)), -0.25, 1e-9);  // in the rock
+}
+
+TEST(WorldQueries, GroundLevelsOfAColumn) {
+  const World w = analyticRoom();
+  const auto levels = w.groundLevels(5.0, 0.0);  // on the box
+  ASSERT_EQ(levels.size(), 1u);
+  EXPECT_NEAR(levels[0].z_m, 2.0, 1e-9);
+  EXPECT_NEAR(levels[0].clearance_m, 8.0, 1e-9);
+  EXPECT_EQ(levels[0].terrain_class, TerrainClass::kUntraversable);
+  const auto floor = w.groundLevels(0.0, -5.0);
+  ASSERT_EQ(floor.size(), 1u);
+  EXPECT_NEAR(floor[0].z_m, 0.0, 1e-9);
+  EXPECT_EQ(floor[0].material, Material::kAsphalt);
+  EXPECT_TRUE(w.groundLevels(0.0, 30.0).empty());
+}
+
+TEST(WorldYaml, EveryShippedWorldLoads) {
+  for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain"}) {
+    const World w =
+        World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/" + name + ".yaml");
+    EXPECT_EQ(w.info().name, name);
+    EXPECT_GT(w.numCarves(), 0u);
+    EXPECT_FALSE(w.info().route.empty()) << name;
+    EXPECT_FALSE(w.info().checkpoints.empty()) << name;
+    EXPECT_FALSE(w.isOccupied(w.info().start_W + Vec3d(0, 0, 0.5))) << name;
+  }
+}
+
+void expectError(const std::string& yaml, const std::string& fragment) {
+  try {
+    World::fromYamlString(yaml, "bad.yaml");
+    ADD_FAILURE() << "no error for:\n" << yaml;
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(WorldYaml, MalformedInputNamesFileAndKey) {
+  const std::string head = "name: x\nstart: {position: [0, 0, 0]}\n";
+  const std::string room = "chambers: [{min: [-1, -1, 0], max: [1, 1, 2]}]\n";
+  expectError("name: [unclosed", "YAML syntax error");
+  expectError(room, "key 'name' is missing");
+  expectError(head, "carves no free space");
+  expectError(head + room + "tunels: []\n", "key 'tunels' is not a known key");
+  expectError(head + "tunnels: [{points: [[0, 0, 0], [5, 0, 0]], width_m: -2, height_m: 3}]\n",
+              "key 'tunnels[0].width_m'");
+  expectError(head + "tunnels: [{points: [[0, 0, 0]], width_m: 2, height_m: 3}]\n",
+              "key 'tunnels[0].points' needs at least 2 points");
+  expectError(head + room + "patches: [{material: lava, polygon: [[0, 0], [1, 0], [1, 1]]}]\n",
+              "key 'patches[0].material' = 'lava' is not a material");
+  expectError(head + room + "rubble: [{shape: box, center: [0, 0], size: [1, 1, 1]}]\n",
+              "key 'rubble[0].center' must be a list of 3 numbers");
+  expectError(head + room + "rubble: [{shape: cone, center: [0, 0, 0]}]\n",
+              "key 'rubble[0].shape' = 'cone'");
+  expectError(head + room +
+                  "stairs: [{start: [0, 0, 0], rise_m: 0.2, run_m: abc, count: 3, "
+                  "width_m: 1}]\n",
+              "key 'stairs[0].run_m' has the wrong type");
+  expectError(head + room +
+                  "checkpoints: [{name: c, position: [0, 0, -5], "
+                  "ground_reachable: true}]\n",
+              "checkpoint 'c'");
+  try {
+    World::fromYamlFile("/nonexistent/world.yaml");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/world.yaml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace me
