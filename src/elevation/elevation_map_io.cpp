@@ -1,0 +1,119 @@
+#include "marsupial_explorer/elevation/elevation_map_io.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+namespace me {
+
+namespace {
+
+constexpr char kMagic[8] = {'M', 'E', 'E', 'L', 'E', 'V', 'M', 'P'};
+
+// Layout (little-endian, as written by this machine): magic[8], u32 version, f64 resolution,
+// i32 size_x, i32 size_y, i32 gx0, i32 gy0, f32 height[size_x·size_y] (local row-major),
+// f32 variance[...], u32 crc32 of all preceding bytes.
+struct FileHeader {
+  char magic[8];
+  std::uint32_t version;
+  double resolution_m;
+  std::int32_t size_x, size_y, gx0, gy0;
+};
+
+std::array<std::uint32_t, 256> makeTable() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+
+template <typename T>
+void append(std::vector<char>* buf, const T* data, std::size_t count) {
+  const char* p = reinterpret_cast<const char*>(data);
+  buf->insert(buf->end(), p, p + sizeof(T) * count);
+}
+
+}  // namespace
+
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
+  static const std::array<std::uint32_t, 256> table = makeTable();
+  const auto* p = static_cast<const unsigned char*>(data);
+  crc = ~crc;
+  for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
+  return ~crc;
+}
+
+std::string saveElevationMap(const ElevationMap& map, const std::string& path) {
+  TraversabilityGrid grid;
+  map.toGrid(&grid);
+  FileHeader h{};
+  std::memcpy(h.magic, kMagic, sizeof(kMagic));
+  h.version = kElevationMapFileVersion;
+  h.resolution_m = map.resolution();
+  h.size_x = map.sizeX();
+  h.size_y = map.sizeY();
+  h.gx0 = map.originCellX();
+  h.gy0 = map.originCellY();
+  std::vector<char> buf;
+  append(&buf, &h, 1);
+  append(&buf, grid.elevation.data(), grid.elevation.size());
+  append(&buf, grid.variance.data(), grid.variance.size());
+  const std::uint32_t crc = crc32(buf.data(), buf.size());
+  append(&buf, &crc, 1);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot open '" + tmp + "' for writing";
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (!out) return "writing '" + tmp + "' failed";
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) return "cannot rename to '" + path + "'";
+  return "";
+}
+
+std::string loadElevationMap(const std::string& path, ElevationMap* map) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot open '" + path + "'";
+  const std::vector<char> buf((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+  FileHeader h{};
+  if (buf.size() < sizeof(h) + sizeof(std::uint32_t)) return "file too short";
+  std::memcpy(&h, buf.data(), sizeof(h));
+  if (std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0) return "not an elevation map file";
+  if (h.version != kElevationMapFileVersion) {
+    return "unsupported file version " + std::to_string(h.version);
+  }
+  if (h.size_x <= 0 || h.size_y <= 0) return "bad map size in file";
+  const std::size_t cells = static_cast<std::size_t>(h.size_x) * h.size_y;
+  const std::size_t expected = sizeof(h) + 2 * cells * sizeof(float) + sizeof(std::uint32_t);
+  if (buf.size() != expected) return "file size does not match its header (truncated?)";
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, buf.data() + buf.size() - sizeof(stored), sizeof(stored));
+  if (crc32(buf.data(), buf.size() - sizeof(stored)) != stored) return "checksum mismatch";
+  if (std::abs(h.resolution_m - map->resolution()) > 1e-9 || h.size_x != map->sizeX() ||
+      h.size_y != map->sizeY()) {
+    return "file map (" + std::to_string(h.size_x) + "x" + std::to_string(h.size_y) + " at " +
+           std::to_string(h.resolution_m) + " m) does not match this map's configuration";
+  }
+  const float* height = reinterpret_cast<const float*>(buf.data() + sizeof(h));
+  std::vector<float> values(2 * cells);
+  std::memcpy(values.data(), height, 2 * cells * sizeof(float));
+  map->clear();
+  map->moveToOriginCell(h.gx0, h.gy0);
+  for (int iy = 0; iy < h.size_y; ++iy) {
+    for (int ix = 0; ix < h.size_x; ++ix) {
+      const std::size_t k = static_cast<std::size_t>(iy) * h.size_x + ix;
+      if (std::isnan(values[k])) continue;
+      map->setCell(h.gx0 + ix, h.gy0 + iy, values[k], values[cells + k]);
+    }
+  }
+  return "";
+}
+
+}  // namespace me
