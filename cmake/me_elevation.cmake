@@ -66,3 +66,13 @@ me_add_gtest(test_elevation_conversions test/rostest/test_elevation_conversions.
 if(TARGET test_elevation_conversions)
   me_use_ros(test_elevation_conversions)
 endif()
+
+# The map on simulated bags (make_bag's writer, read back with rosbag) against the simulator's
+# ground truth: needs the sim module's ROS side.
+if(TARGET me_sim_ros)
+  me_add_gtest(test_elevation_sim test/elevation/test_elevation_sim.cpp
+    LIBS me_elevation_ros me_sim_ros)
+  if(TARGET test_elevation_sim)
+    me_use_ros(test_elevation_sim)
+  endif()
+endif()
