@@ -2,17 +2,9 @@
 // Pure, thread-safe.
 #pragma once
 
-#include <cstddef>
+#include "marsupial_explorer/common/frustum_counts.h"
 
 namespace me {
-
-/// Voxels seen from a pose inside the sensor frustum, by state.
-struct FrustumCounts {
-  std::size_t unknown = 0;
-  std::size_t free = 0;
-  std::size_t occupied = 0;
-  std::size_t total() const { return unknown + free + occupied; }
-};
 
 struct VolumetricGainConfig {
   double w_unknown = 1.0;   //!< w_u: weight of unknown voxels, >= 0

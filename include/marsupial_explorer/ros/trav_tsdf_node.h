@@ -1,0 +1,103 @@
+// trav_tsdf_node (paper §III-B, DESIGN.md §5.3): the traversability-augmented TSDF. Subscribes
+// `points_traversability` (x y z traversability, e.g. from semantic_fusion_node) or, with
+// use_traversability: false, `lidar/points` (x y z), and TF (world_frame ← sensor frame at the
+// cloud's stamp); a cloud without TF within tf_timeout_s, or malformed, is dropped and counted.
+// Publishes `tsdf_blocks` (VoxelBlockArray of the blocks changed since the last publish; the full
+// map to each new subscriber and after a load or clear), `occupied_voxels` (PointCloud2 x y z
+// traversability), `mesh` (Marker triangle list coloured by T^s) and `/diagnostics`. Services
+// `save_map`, `load_map` (SaveMap / LoadMap), `clear_map` (Trigger), `export_octomap` (SaveMap,
+// path of the .bt). Callbacks run on the single ROS spinner thread.
+#pragma once
+
+#include "marsupial_explorer/common/scoped_timer.h"
+#include "marsupial_explorer/tsdf/layer.h"
+#include "marsupial_explorer/tsdf/range_image.h"
+#include "marsupial_explorer/tsdf/tsdf_integrator.h"
+
+#include <marsupial_explorer/LoadMap.h>
+#include <marsupial_explorer/SaveMap.h>
+#include <marsupial_explorer/VoxelBlockArray.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/Marker.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace me {
+
+/// Points of a PointCloud2 (float32 x, y, z, optional traversability) in the cloud's frame.
+struct TsdfInputCloud {
+  std::vector<Vec3f> points;
+  std::vector<float> traversability;  //!< empty when the cloud has no such field
+  int rows = 1, cols = 0;             //!< organised layout (rows > 1) or one row
+};
+/// Throws std::invalid_argument on a malformed cloud (missing or non-float32 x/y/z, sizes).
+TsdfInputCloud tsdfCloudFromMsg(const sensor_msgs::PointCloud2& msg, bool read_traversability);
+
+class TravTsdfNode {
+ public:
+  struct Config {
+    std::string world_frame = "map";  //!< frame the map lives in
+    std::string sensor_frame;         //!< ray origin frame; empty: the cloud's own frame
+    bool use_traversability = true;   //!< subscribe points_traversability, else lidar/points
+    double tf_timeout_s = 0.2;        //!< wait for a cloud's TF at most this long [s], >= 0
+    int image_rows = 64;    //!< range image rows for unorganised clouds (organised: cloud height)
+    int image_cols = 1024;  //!< range image columns for unorganised clouds (organised: width)
+    double publish_rate_hz = 2.0;      //!< tsdf_blocks / occupied_voxels rate [Hz], > 0
+    double mesh_rate_hz = 0.2;         //!< mesh rate [Hz], > 0
+    double diagnostics_rate_hz = 1.0;  //!< /diagnostics rate [Hz], > 0
+    Layer::Config layer;
+    TsdfIntegratorConfig integrator;
+    RangeImage::Config range_image;
+    void validate() const;
+  };
+
+  TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private);
+
+ private:
+  void cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  std::optional<Transform> lookup(const std::string& frame, const ros::Time& stamp);
+  void drop(const std::string& reason, const std::string& detail);
+  void publishUpdates();
+  void publishMesh();
+  void publishDiagnostics();
+  void onBlocksSubscriber(const ros::SingleSubscriberPublisher& pub);
+  ::marsupial_explorer::VoxelBlockArray blocksMsg(bool full_map, bool clear_changed);
+  bool saveMap(::marsupial_explorer::SaveMap::Request& req,
+               ::marsupial_explorer::SaveMap::Response& res);
+  bool loadMap(::marsupial_explorer::LoadMap::Request& req,
+               ::marsupial_explorer::LoadMap::Response& res);
+  bool clearMap(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool exportOctomap(::marsupial_explorer::SaveMap::Request& req,
+                     ::marsupial_explorer::SaveMap::Response& res);
+
+  Config config_;
+  std::unique_ptr<Layer> layer_;
+  std::unique_ptr<TsdfIntegrator> integrator_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber cloud_sub_;
+  ros::Publisher blocks_pub_, occupied_pub_, mesh_pub_, diagnostics_pub_;
+  ros::ServiceServer save_srv_, load_srv_, clear_srv_, export_srv_;
+  ros::Timer publish_timer_, mesh_timer_, diagnostics_timer_;
+
+  ros::Time last_stamp_;
+  bool full_map_pending_ = false;  //!< the next tsdf_blocks replaces the receivers' maps
+  bool occupied_changed_ = false, mesh_changed_ = false;
+  std::size_t clouds_ = 0, integrated_ = 0, points_ = 0, block_msgs_ = 0;
+  TsdfIntegrationStats last_stats_;
+  TimingStats integrate_time_;
+  static constexpr double kErrorPeriodS = 5.0;  //!< one error line per cause per period
+  std::map<std::string, std::size_t> dropped_;  //!< reason → count
+  std::map<std::string, ros::WallTime> last_error_;
+};
+
+}  // namespace me

@@ -1,0 +1,289 @@
+// tsdf_integrate: scans (PCD, KITTI .bin, or PointCloud2 in a bag) → traversability TSDF, with
+// timings per scan, memory, optional map / OctoMap files, and an OctoMap insertPointCloud
+// comparison on the same scans (docs/trav_tsdf_node.md). No roscore needed.
+#include "marsupial_explorer/common/scoped_timer.h"
+#include "marsupial_explorer/ros/trav_tsdf_node.h"
+#include "marsupial_explorer/tsdf/map_io.h"
+#include "marsupial_explorer/tsdf/tsdf_integrator.h"
+
+#include <octomap/OcTree.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2/buffer_core.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+#include <boost/program_options.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace po = boost::program_options;
+
+namespace {
+
+struct Scan {
+  std::string name;
+  me::TsdfInputCloud cloud;
+  std::optional<me::Transform> T_W_S;  //!< from the bag's TF; else --poses or the origin
+};
+
+me::TsdfInputCloud readPcd(const std::string& path) {
+  pcl::PointCloud<pcl::PointXYZ> pc;
+  if (pcl::io::loadPCDFile(path, pc) != 0) throw std::runtime_error("cannot read PCD " + path);
+  me::TsdfInputCloud c;
+  c.rows = static_cast<int>(pc.height);
+  c.cols = static_cast<int>(pc.width);
+  c.points.reserve(pc.size());
+  for (const auto& p : pc) c.points.emplace_back(p.x, p.y, p.z);
+  return c;
+}
+
+me::TsdfInputCloud readKittiBin(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) throw std::runtime_error("cannot open " + path);
+  const std::streamsize bytes = f.tellg();
+  if (bytes % 16 != 0) {
+    throw std::runtime_error(path + ": " + std::to_string(bytes) +
+                             " bytes is not a KITTI scan (float32 x y z intensity per point)");
+  }
+  std::vector<float> v(static_cast<std::size_t>(bytes / 4));
+  f.seekg(0);
+  f.read(reinterpret_cast<char*>(v.data()), bytes);
+  me::TsdfInputCloud c;
+  c.cols = static_cast<int>(v.size() / 4);
+  for (std::size_t i = 0; i + 3 < v.size(); i += 4) c.points.emplace_back(v[i], v[i + 1], v[i + 2]);
+  return c;
+}
+
+/// One pose per line: "x y z qx qy qz qw" or 12 numbers (a KITTI 3 × 4 matrix, row-major).
+std::vector<me::Transform> readPoses(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open poses file " + path);
+  std::vector<me::Transform> out;
+  std::string line;
+  for (int n = 1; std::getline(f, line); ++n) {
+    std::istringstream is(line);
+    std::vector<double> v;
+    for (double x; is >> x;) v.push_back(x);
+    if (v.empty()) continue;
+    me::Transform T = me::Transform::Identity();
+    if (v.size() == 7) {
+      const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+      if (!(q.norm() > 1e-6))
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": zero quaternion");
+      T.linear() = q.normalized().toRotationMatrix();
+      T.translation() = me::Vec3d(v[0], v[1], v[2]);
+    } else if (v.size() == 12) {
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) T.linear()(r, c) = v[4 * r + c];
+        T.translation()[r] = v[4 * r + 3];
+      }
+    } else {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 7 or 12 numbers, got " +
+                               std::to_string(v.size()));
+    }
+    out.push_back(T);
+  }
+  return out;
+}
+
+std::vector<Scan> readBag(const std::string& path, const std::string& topic,
+                          const std::string& world_frame) {
+  rosbag::Bag bag(path);  // throws rosbag::BagException with the reason
+  tf2::BufferCore tf(ros::Duration(3600.0));
+  bool has_tf = false;
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}))) {
+    const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+    if (!msg) continue;
+    for (const auto& t : msg->transforms) tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
+    has_tf = true;
+  }
+  std::vector<Scan> scans;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic))) {
+    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    if (!msg) throw std::runtime_error(topic + " in " + path + " is not sensor_msgs/PointCloud2");
+    Scan s;
+    s.name = topic + " #" + std::to_string(scans.size());
+    s.cloud = me::tsdfCloudFromMsg(*msg, false);
+    if (has_tf) {
+      try {
+        s.T_W_S = tf2::transformToEigen(
+            tf.lookupTransform(world_frame, msg->header.frame_id, msg->header.stamp));
+      } catch (const tf2::TransformException& e) {
+        std::cerr << "tsdf_integrate: " << s.name << " skipped, no TF " << world_frame << " <- "
+                  << msg->header.frame_id << ": " << e.what() << "\n";
+        continue;
+      }
+    }
+    scans.push_back(std::move(s));
+  }
+  if (scans.empty()) throw std::runtime_error("no usable PointCloud2 on " + topic + " in " + path);
+  if (!has_tf) std::cout << "no TF in the bag: scans at the origin unless --poses is given\n";
+  return scans;
+}
+
+double insertIntoOctomap(const std::vector<Scan>& scans, const std::vector<me::Transform>& poses,
+                         double voxel, double max_range, octomap::OcTree* tree) {
+  me::TimingStats t;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    octomap::Pointcloud cloud;
+    for (const me::Vec3f& p : scans[i].cloud.points) {
+      if (!p.allFinite()) continue;
+      const me::Vec3d q = poses[i] * p.cast<double>();
+      cloud.push_back(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                      static_cast<float>(q.z()));
+    }
+    const me::Vec3d o = poses[i].translation();
+    me::ScopedTimer timer(&t);
+    tree->insertPointCloud(cloud, octomap::point3d(o.x(), o.y(), o.z()), max_range);
+  }
+  return t.totalS();
+}
+
+struct Options {
+  std::vector<std::string> scan_files;
+  std::string bag, topic, poses_file, out, octomap_out, world_frame = "map", method = "projective";
+  double voxel = 0.1, max_range = 20.0, truncation = 0.0;
+  int rows = 64, cols = 1024;
+  bool compare_octomap = false;
+};
+
+std::vector<Scan> loadScans(const Options& o) {
+  if (!o.bag.empty()) return readBag(o.bag, o.topic, o.world_frame);
+  std::vector<Scan> scans;
+  for (const std::string& f : o.scan_files) {
+    const bool bin = f.size() > 4 && f.compare(f.size() - 4, 4, ".bin") == 0;
+    scans.push_back(Scan{f, bin ? readKittiBin(f) : readPcd(f), std::nullopt});
+  }
+  return scans;
+}
+
+std::vector<me::Transform> posesOf(const Options& o, const std::vector<Scan>& scans) {
+  std::vector<me::Transform> poses;
+  if (o.poses_file.empty()) {
+    for (const Scan& s : scans) poses.push_back(s.T_W_S.value_or(me::Transform::Identity()));
+    return poses;
+  }
+  poses = readPoses(o.poses_file);
+  if (poses.size() != scans.size()) {
+    throw std::runtime_error(o.poses_file + " has " + std::to_string(poses.size()) + " poses for " +
+                             std::to_string(scans.size()) + " scans");
+  }
+  return poses;
+}
+
+/// Integrates every scan, printing one line each; returns the total integration time [s].
+double integrateAll(const Options& o, const std::vector<Scan>& scans,
+                    const std::vector<me::Transform>& poses, const me::TsdfIntegratorConfig& ic,
+                    me::Layer* layer) {
+  auto integrator = me::makeTsdfIntegrator(ic, layer);
+  me::RangeImage::Config rc;
+  rc.max_range_m = static_cast<float>(o.max_range);
+  rc.clearing_range_m = static_cast<float>(std::min(10.0, o.max_range));
+  me::TimingStats total;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const me::TsdfInputCloud& c = scans[i].cloud;
+    me::ScopedTimer timer(&total);
+    const bool organised = c.rows > 1;
+    me::RangeImage image(me::RangeImage::fitGeometry(c.points, organised ? c.rows : o.rows,
+                                                     organised ? c.cols : o.cols),
+                         rc);
+    const std::size_t used = image.build(c.points, c.traversability);
+    const me::TsdfIntegrationStats st = integrator->integrate(poses[i], image);
+    timer.stop();
+    std::printf("scan %zu (%s): %zu points, %zu used, %.2f ms, %zu blocks touched\n", i,
+                scans[i].name.c_str(), c.points.size(), used, 1e3 * total.lastS(),
+                st.blocks_touched);
+  }
+  const double bytes = static_cast<double>(layer->memoryBytes());
+  std::printf(
+      "tsdf: %zu scans, %.2f ms total, %.2f ms/scan; %zu blocks, %zu voxels, %.0f bytes "
+      "(%.2f bytes/voxel)\n",
+      scans.size(), 1e3 * total.totalS(), 1e3 * total.meanS(), layer->blockCount(),
+      layer->voxelCount(), bytes,
+      bytes / static_cast<double>(std::max<std::size_t>(1, layer->voxelCount())));
+  return total.totalS();
+}
+
+void run(const Options& o) {
+  if (o.scan_files.empty() == o.bag.empty()) {
+    throw std::runtime_error("give either --scans or --bag (see --help)");
+  }
+  if (!o.bag.empty() && o.topic.empty()) throw std::runtime_error("--bag needs --topic");
+  if (!(o.voxel > 0.0)) throw std::runtime_error("--voxel must be > 0");
+  if (!(o.max_range > 0.0)) throw std::runtime_error("--max-range must be > 0");
+  const std::vector<Scan> scans = loadScans(o);
+  const std::vector<me::Transform> poses = posesOf(o, scans);
+  me::Layer layer(me::Layer::Config{o.voxel, 8});
+  me::TsdfIntegratorConfig ic;
+  ic.method = o.method;
+  ic.truncation_distance_m = static_cast<float>(o.truncation > 0.0 ? o.truncation : 3.0 * o.voxel);
+  const double ours_s = integrateAll(o, scans, poses, ic, &layer);
+  if (!o.out.empty()) {
+    me::saveLayer(layer, o.out);
+    std::printf("wrote %s\n", o.out.c_str());
+  }
+  if (!o.octomap_out.empty()) {
+    const std::size_t occ = me::exportOctomap(layer, ic.state, o.octomap_out);
+    std::printf("wrote %s (%zu occupied voxels)\n", o.octomap_out.c_str(), occ);
+  }
+  if (o.compare_octomap) {
+    octomap::OcTree tree(o.voxel);
+    const double octo_s = insertIntoOctomap(scans, poses, o.voxel, o.max_range, &tree);
+    std::printf("octomap: %.2f ms total, %.2f ms/scan, %zu nodes\n", 1e3 * octo_s,
+                1e3 * octo_s / scans.size(), tree.size());
+    std::printf("ratio: %.2f\n", octo_s / std::max(1e-9, ours_s));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  po::options_description opts(
+      "Integrates scans into a traversability TSDF and reports timing and memory.\n"
+      "Usage: tsdf_integrate (--scans a.pcd b.bin ... | --bag run.bag --topic /points)\n"
+      "                      [--poses poses.txt] [--voxel 0.1] [--out map.tsdf]\n"
+      "                      [--octomap map.bt] [--compare-octomap]\nOptions");
+  opts.add_options()("help,h", "print this help")("scans", po::value(&o.scan_files)->multitoken(),
+                                                  "PCD files or KITTI .bin scans (sensor frame)")(
+      "bag", po::value(&o.bag), "bag with PointCloud2 scans (poses from its /tf, /tf_static)")(
+      "topic", po::value(&o.topic), "PointCloud2 topic in --bag")(
+      "frame", po::value(&o.world_frame)->default_value(o.world_frame), "world frame for bag TF")(
+      "poses", po::value(&o.poses_file), "one pose per scan: 'x y z qx qy qz qw' or KITTI 3x4")(
+      "voxel", po::value(&o.voxel)->default_value(o.voxel), "voxel size [m]")(
+      "max-range", po::value(&o.max_range)->default_value(o.max_range), "max range [m]")(
+      "truncation", po::value(&o.truncation)->default_value(o.truncation),
+      "truncation distance [m]; 0: 3 voxels")(
+      "method", po::value(&o.method)->default_value(o.method), "projective or ray")(
+      "rows", po::value(&o.rows)->default_value(o.rows), "range image rows (unorganised clouds)")(
+      "cols", po::value(&o.cols)->default_value(o.cols),
+      "range image columns (unorganised clouds)")(
+      "out", po::value(&o.out), "write the map (.tsdf)")("octomap", po::value(&o.octomap_out),
+                                                         "export occupancy as an OctoMap .bt")(
+      "compare-octomap", "also insert the scans into an octomap::OcTree; prints 'ratio: N'");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, opts), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    o.compare_octomap = vm.count("compare-octomap") > 0;
+    run(o);
+  } catch (const std::exception& e) {
+    std::cerr << "tsdf_integrate: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

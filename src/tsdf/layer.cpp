@@ -1,0 +1,144 @@
+#include "marsupial_explorer/tsdf/layer.h"
+
+#include "marsupial_explorer/common/config_check.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace me {
+
+bool TsdfVoxel::operator==(const TsdfVoxel& o) const {
+  return std::memcmp(this, &o, sizeof(TsdfVoxel)) == 0;
+}
+
+const char* toString(VoxelState s) {
+  switch (s) {
+    case VoxelState::kFree:
+      return "free";
+    case VoxelState::kOccupied:
+      return "occupied";
+    default:
+      return "unknown";
+  }
+}
+
+void StateConfig::validate() const {
+  check(min_weight, GT, 0.f, "min_weight");
+  check(occupied_distance_voxels, GT, 0.f, "occupied_distance_voxels");
+}
+
+Block::Block(const Vec3i& index, int voxels_per_side)
+    : index_(index),
+      n_(voxels_per_side),
+      voxels_(static_cast<std::size_t>(voxels_per_side) * voxels_per_side * voxels_per_side) {}
+
+bool Block::operator==(const Block& o) const {
+  return index_ == o.index_ && n_ == o.n_ &&
+         std::memcmp(voxels_.data(), o.voxels_.data(), voxels_.size() * sizeof(TsdfVoxel)) == 0;
+}
+
+void Layer::Config::validate() const {
+  check(voxel_size_m, GT, 0.0, "voxel_size_m");
+  checkPowerOfTwo(voxels_per_side, "voxels_per_side");
+  if (voxels_per_side != 8 && voxels_per_side != 16) {
+    throw ConfigError("voxels_per_side",
+                      "= " + std::to_string(voxels_per_side) + " must be 8 or 16");
+  }
+}
+
+Layer::Layer(const Config& config) : config_(config) {
+  config_.validate();
+  inv_voxel_ = 1.0 / config_.voxel_size_m;
+  block_size_m_ = config_.voxel_size_m * config_.voxels_per_side;
+  shift_ = config_.voxels_per_side == 8 ? 3 : 4;
+  voxels_per_block_ = static_cast<std::size_t>(config_.voxels_per_side) * config_.voxels_per_side *
+                      config_.voxels_per_side;
+}
+
+Layer::Layer(const Layer& o)
+    : config_(o.config_),
+      inv_voxel_(o.inv_voxel_),
+      block_size_m_(o.block_size_m_),
+      shift_(o.shift_),
+      voxels_per_block_(o.voxels_per_block_) {
+  blocks_.reserve(o.blocks_.size());
+  for (const auto& kv : o.blocks_) blocks_.emplace(kv.first, std::make_unique<Block>(*kv.second));
+}
+
+Layer& Layer::operator=(const Layer& o) {
+  if (this != &o) {
+    Layer copy(o);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+Vec3i Layer::globalIndex(const Vec3i& block, std::size_t linear) const {
+  const int n = config_.voxels_per_side;
+  const int l = static_cast<int>(linear);
+  return Vec3i(block.x() * n + (l & (n - 1)), block.y() * n + ((l >> shift_) & (n - 1)),
+               block.z() * n + (l >> (2 * shift_)));
+}
+
+Block* Layer::block(const Vec3i& index) {
+  const auto it = blocks_.find(index);
+  return it == blocks_.end() ? nullptr : it->second.get();
+}
+
+const Block* Layer::block(const Vec3i& index) const {
+  const auto it = blocks_.find(index);
+  return it == blocks_.end() ? nullptr : it->second.get();
+}
+
+Block& Layer::allocateBlock(const Vec3i& index) {
+  auto& slot = blocks_[index];
+  if (!slot) slot = std::make_unique<Block>(index, config_.voxels_per_side);
+  return *slot;
+}
+
+bool Layer::removeBlock(const Vec3i& index) { return blocks_.erase(index) > 0; }
+
+const TsdfVoxel* Layer::voxel(const Vec3i& g) const {
+  const Block* b = block(blockOfVoxel(g));
+  return b ? &b->voxel(linearOfVoxel(g)) : nullptr;
+}
+
+TsdfVoxel* Layer::voxel(const Vec3i& g) {
+  Block* b = block(blockOfVoxel(g));
+  return b ? &b->voxel(linearOfVoxel(g)) : nullptr;
+}
+
+std::size_t Layer::memoryBytes() const {
+  // voxels + Block object + hash node (key, pointer, next, cached hash) + bucket pointer
+  const std::size_t per_block = voxels_per_block_ * sizeof(TsdfVoxel) + sizeof(Block) +
+                                sizeof(Vec3i) + 3 * sizeof(void*) + sizeof(std::size_t);
+  return blocks_.size() * per_block + blocks_.bucket_count() * sizeof(void*);
+}
+
+std::vector<Vec3i> Layer::sortedBlockIndices() const {
+  std::vector<Vec3i> out;
+  out.reserve(blocks_.size());
+  for (const auto& kv : blocks_) out.push_back(kv.first);
+  std::sort(out.begin(), out.end(), [](const Vec3i& a, const Vec3i& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  return out;
+}
+
+void Layer::setAllChanged(bool changed) {
+  for (auto& kv : blocks_) kv.second->setChanged(changed);
+}
+
+bool Layer::operator==(const Layer& o) const {
+  if (config_.voxel_size_m != o.config_.voxel_size_m ||
+      config_.voxels_per_side != o.config_.voxels_per_side || blocks_.size() != o.blocks_.size()) {
+    return false;
+  }
+  for (const auto& kv : blocks_) {
+    const Block* b = o.block(kv.first);
+    if (b == nullptr || !(*b == *kv.second)) return false;
+  }
+  return true;
+}
+
+}  // namespace me

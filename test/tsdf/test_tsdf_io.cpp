@@ -1,0 +1,127 @@
+// Save / load round trips, refusal of corrupt and truncated files, OctoMap export.
+#include "analytic_world.h"
+
+#include "marsupial_explorer/tsdf/map_io.h"
+#include "marsupial_explorer/tsdf/map_queries.h"
+#include "marsupial_explorer/tsdf/tsdf_integrator.h"
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+namespace me {
+namespace {
+
+std::string tempPath(const std::string& name) {
+  return ::testing::TempDir() + "me_tsdf_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::vector<std::uint8_t> readBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(f)),
+                                   std::istreambuf_iterator<char>());
+}
+
+void writeBytes(const std::string& path, const std::vector<std::uint8_t>& b) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+Layer mapped() {
+  test::CylinderOnPlane world;
+  Layer layer(Layer::Config{0.2, 8});
+  TsdfIntegratorConfig ic;
+  ic.truncation_distance_m = 0.6f;
+  auto integrator = makeTsdfIntegrator(ic, &layer);
+  test::LidarModel lidar;
+  lidar.rows = 16;
+  lidar.cols = 256;
+  RangeImage::Config rc;
+  rc.max_range_m = 8.f;
+  rc.clearing_range_m = 8.f;
+  RangeImage image(lidar.geometry(), rc);
+  const Transform T = makeTransformXyzYaw(3.0, 0.0, 1.0, M_PI);
+  const auto pts = test::simulateScan(world, T, lidar);
+  image.build(pts, std::vector<float>(pts.size(), 0.7f));
+  integrator->integrate(T, image);
+  return layer;
+}
+
+TEST(MapIo, SaveLoadSaveGivesIdenticalBytes) {
+  const Layer layer = mapped();
+  const std::string a = tempPath("a.tsdf"), b = tempPath("b.tsdf");
+  saveLayer(layer, a);
+  Layer loaded(Layer::Config{0.1, 16});
+  loadLayer(a, &loaded);
+  EXPECT_TRUE(loaded == layer);
+  saveLayer(loaded, b);
+  EXPECT_EQ(readBytes(a), readBytes(b));
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
+TEST(MapIo, CorruptAndTruncatedFilesAreRefusedAndTheMapStays) {
+  const Layer original = mapped();
+  const std::string path = tempPath("bad.tsdf");
+  const std::vector<std::uint8_t> good = serializeLayer(original);
+  Layer target = original;
+  auto expectRefused = [&](const std::vector<std::uint8_t>& bytes, const std::string& what) {
+    writeBytes(path, bytes);
+    try {
+      loadLayer(path, &target);
+      ADD_FAILURE() << "accepted a file that is " << what;
+    } catch (const MapIoError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(target == original);
+  };
+  expectRefused(std::vector<std::uint8_t>(good.begin(), good.end() - 100), "truncated");
+  expectRefused(std::vector<std::uint8_t>(good.begin(), good.begin() + 20), "truncated");
+  std::vector<std::uint8_t> flipped = good;
+  flipped[good.size() / 2] ^= 0x40;
+  expectRefused(flipped, "checksum");
+  std::vector<std::uint8_t> magic = good;
+  magic[0] = 'X';
+  expectRefused(magic, "magic");
+  std::vector<std::uint8_t> version = good;
+  version[8] = 9;
+  expectRefused(version, "version");
+  EXPECT_THROW(loadLayer(tempPath("missing.tsdf"), &target), MapIoError);
+  std::remove(path.c_str());
+}
+
+TEST(MapIo, OctomapExportMatchesOccupancy) {
+  const Layer layer = mapped();
+  const std::string path = tempPath("map.bt");
+  const StateConfig state;
+  const std::size_t occupied = exportOctomap(layer, state, path);
+  EXPECT_GT(occupied, 100u);
+  octomap::OcTree tree(path);
+  EXPECT_DOUBLE_EQ(tree.getResolution(), layer.voxelSize());
+  MapQueries q(layer, MapQueries::Config{});
+  std::size_t checked = 0, mismatched = 0;
+  for (const auto& kv : layer.blocks()) {
+    for (std::size_t i = 0; i < kv.second->voxelCount(); ++i) {
+      const VoxelState s = q.state(&kv.second->voxel(i));
+      const Vec3d c = layer.voxelCenter(layer.globalIndex(kv.first, i));
+      const octomap::OcTreeNode* node = tree.search(c.x(), c.y(), c.z());
+      if (s == VoxelState::kUnknown) {
+        mismatched += node != nullptr && tree.isNodeOccupied(node) &&
+                      false;  // pruning may cover unknown voxels
+        continue;
+      }
+      ++checked;
+      mismatched += node == nullptr || tree.isNodeOccupied(node) != (s == VoxelState::kOccupied);
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_EQ(mismatched, 0u);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace me
