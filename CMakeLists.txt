@@ -41,6 +41,7 @@ find_package(octomap REQUIRED)
 
 add_message_files(FILES
   CandidatePath.msg
+  CandidatePathArray.msg
   DeploymentZone.msg
   GraphEdge.msg
   GraphNode.msg

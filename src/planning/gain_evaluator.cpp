@@ -21,6 +21,12 @@ GainEvaluator::GainEvaluator(const GainEvaluatorConfig& config) : config_(config
 
 double GainEvaluator::gain(const Vec3d& p, double yaw, const VolumetricMap& map) {
   const Vec3d sensor = p + Vec3d(0, 0, config_.sensor_height_m);
+  if (!config_.use_cache) {
+    ++misses_;
+    return volumetricGain(
+        map.frustumCounts(makeTransformXyzYaw(sensor.x(), sensor.y(), sensor.z(), yaw)),
+        config_.gain);
+  }
   const Eigen::Vector3i q = (sensor / config_.cache_cell_m).array().round().cast<int>();
   const int yaw_bin = static_cast<int>(std::lround(wrapAngle(yaw) / (M_PI / 8))) & 0xF;
   const std::uint64_t key = (static_cast<std::uint64_t>(q.x() & 0xFFFFF) << 44) |

@@ -42,6 +42,22 @@ std::optional<std::size_t> GlobalGraph::nearestTrajectoryNode(const Vec3d& p) co
   return best;
 }
 
+std::size_t GlobalGraph::seed(const NavigationGraph& unified) {
+  std::vector<GraphNode> frontiers;
+  for (const GraphNode& n : unified.nodes) {
+    if (!n.position.allFinite()) continue;
+    if (n.is_frontier) {
+      frontiers.push_back(n);
+    } else {
+      trajectory_.push_back(n);
+      trajectory_.back().is_frontier = false;
+    }
+  }
+  const std::size_t before = frontiers_.size();
+  addFrontiers(frontiers);
+  return frontiers_.size() - before;
+}
+
 void GlobalGraph::addFrontiers(const std::vector<GraphNode>& frontiers) {
   for (const GraphNode& f : frontiers) {
     const auto near = nearestTrajectoryNode(f.position);

@@ -166,6 +166,13 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Volum
   }
 }
 
+std::size_t HierarchicalPlanner::seedGlobalGraph(const NavigationGraph& unified) {
+  for (const GraphNode& n : unified.nodes) {
+    next_node_id_ = std::max<std::uint64_t>(next_node_id_, n.id.value() + 1);
+  }
+  return global_.seed(unified);
+}
+
 std::optional<NavigationGraph> HierarchicalPlanner::unifiedGraph(const PlanResult& result,
                                                                  const Header& header) const {
   if (result.decision.decision != Decision::kDeploy ||

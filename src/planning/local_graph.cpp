@@ -17,6 +17,7 @@ void LocalGraphConfig::validate() const {
   check(attempts_per_node, GE, 1, "attempts_per_node");
   check(min_node_spacing_m, GT, 0.0, "min_node_spacing_m");
   check(neighbour_radius_m, GT, min_node_spacing_m, "neighbour_radius_m");
+  if (sample_lattice_m != 0.0) check(sample_lattice_m, GT, min_node_spacing_m, "sample_lattice_m");
   check(max_neighbours, GE, 1, "max_neighbours");
   check(collision_radius_m, GT, 0.0, "collision_radius_m");
   check(node_height_m, GT, 0.0, "node_height_m");
@@ -32,7 +33,13 @@ bool LocalGraphBuilder::sample(const PlanarPose& robot, const TerrainMap* terrai
                                const VolumetricMap& volume, Vec3d* out) {
   std::uniform_real_distribution<double> uxy(-config_.half_extent_xy_m, config_.half_extent_xy_m);
   std::uniform_real_distribution<double> uz(-config_.half_extent_z_m, config_.half_extent_z_m);
-  const Vec3d p = robot.position + Vec3d(uxy(rng_), uxy(rng_), uz(rng_));
+  Vec3d p = robot.position + Vec3d(uxy(rng_), uxy(rng_), uz(rng_));
+  if (config_.sample_lattice_m > 0.0) {
+    const double s = config_.sample_lattice_m;
+    p.x() = std::round(p.x() / s) * s;
+    p.y() = std::round(p.y() / s) * s;
+    if (config_.mode == PlannerMode::kAerial) p.z() = std::round(p.z() / s) * s;
+  }
   if (config_.mode == PlannerMode::kGround) {
     // A random height hint samples every level (tunnel floor, stairs, a gallery above).
     const auto ground = terrain->groundHeight(p.x(), p.y(), p.z());
@@ -108,10 +115,15 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   positions.reserve(g.nodes.size());
   for (const auto& n : g.nodes) positions.push_back(n.position);
   const PointIndex index(positions);
+  const std::size_t max_results = static_cast<std::size_t>(config_.max_neighbours) + 1;
   std::unordered_set<std::uint64_t> tried;  // undirected pairs already checked
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    for (std::size_t j : index.radiusSearch(positions[i], config_.neighbour_radius_m,
-                                            static_cast<std::size_t>(config_.max_neighbours) + 1)) {
+    const std::vector<std::size_t> near =
+        config_.brute_force_neighbours
+            ? bruteForceRadiusSearch(positions, positions[i], config_.neighbour_radius_m,
+                                     max_results)
+            : index.radiusSearch(positions[i], config_.neighbour_radius_m, max_results);
+    for (std::size_t j : near) {
       if (j == i) continue;
       const std::uint64_t pair =
           (static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j);

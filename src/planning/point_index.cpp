@@ -2,6 +2,8 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
+
 namespace me {
 
 namespace {
@@ -45,6 +47,23 @@ std::vector<std::size_t> PointIndex::radiusSearch(const Vec3d& query, double rad
     if (out.size() >= max_results) break;
     out.push_back(m.first);
   }
+  return out;
+}
+
+std::vector<std::size_t> bruteForceRadiusSearch(const std::vector<Vec3d>& points,
+                                                const Vec3d& query, double radius_m,
+                                                std::size_t max_results) {
+  std::vector<std::pair<double, std::size_t>> hits;
+  const double r2 = radius_m * radius_m;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d2 = (points[i] - query).squaredNorm();
+    if (d2 <= r2) hits.emplace_back(d2, i);
+  }
+  std::sort(hits.begin(), hits.end());
+  if (hits.size() > max_results) hits.resize(max_results);
+  std::vector<std::size_t> out;
+  out.reserve(hits.size());
+  for (const auto& h : hits) out.push_back(h.second);
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <queue>
 #include <unordered_map>
 #include <unordered_set>
@@ -109,6 +110,29 @@ TEST(UnifiedGraph, IsWellFormedConnectedAndHoldsPathAndGlobalFrontiers) {
   for (NodeId f : r.deployment->frontier_ids) EXPECT_TRUE(ids.count(f));
   for (const auto& f : planner.globalGraph().frontiers()) EXPECT_TRUE(ids.count(f.id));
   EXPECT_GT(s.frontiers, r.deployment->frontier_ids.size());  // global ones too
+}
+
+TEST(GlobalGraph, SeedFromAUnifiedGraphKeepsItsReachableFrontiers) {
+  NavigationGraph unified;
+  unified.level = GraphLevel::kUnified;
+  for (int i = 0; i < 5; ++i) {
+    GraphNode n;
+    n.id = NodeId(100 + i);
+    n.position = Vec3d(i, 0, 0.6);
+    unified.nodes.push_back(n);
+  }
+  unified.nodes.push_back(frontier(200, Vec3d(6.0, 0.5, 1.0), 1.2f));   // near the path
+  unified.nodes.push_back(frontier(201, Vec3d(40.0, 0.0, 1.0), 1.5f));  // linked to nothing
+  GraphNode bad = frontier(202, Vec3d(std::nan(""), 0, 0), 2.0f);
+  unified.nodes.push_back(bad);
+  GlobalGraph g(GlobalGraphConfig{});
+  EXPECT_EQ(g.seed(unified), 1u);
+  ASSERT_EQ(g.frontiers().size(), 1u);
+  EXPECT_EQ(g.frontiers()[0].id, NodeId(200));
+  EXPECT_EQ(g.trajectory().size(), 5u);
+  const auto path = g.repositioningPath(Vec3d(0, 0, 0.6), 0.01);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_TRUE(path->back().isApprox(Vec3d(6.0, 0.5, 1.0)));
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ struct GainEvaluatorConfig {
   double sensor_range_m = 10.0;  //!< frustum range: the region whose revision is checked [m]
   double cache_cell_m = 0.1;     //!< node positions are quantised to this for the cache [m]
   std::size_t max_cache_entries = 200000;  //!< the cache is cleared when it grows past this
+  bool use_cache = true;  //!< false: every gain is computed afresh (the benchmark's baseline)
   void validate() const;
 };
 

@@ -32,6 +32,10 @@ class GlobalGraph {
   /// Adds frontier nodes found this cycle (merging near-duplicates, keeping the higher gain).
   /// Frontiers farther than link_radius_m from every trajectory node are not kept (unreachable).
   void addFrontiers(const std::vector<GraphNode>& frontiers);
+  /// Seeds the graph from another robot's unified graph (paper §IV-B): its non-frontier nodes
+  /// join the trajectory (places known to be reachable), its frontiers are added as above.
+  /// Returns the number of frontiers kept.
+  std::size_t seed(const NavigationGraph& unified);
   /// Re-evaluates every kept frontier's gain and drops those at or below phi_min.
   /// Returns the number dropped.
   std::size_t revalidate(const std::function<double(const GraphNode&)>& gain);

@@ -69,6 +69,9 @@ class HierarchicalPlanner {
   PlanResult plan(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume);
 
   const HierarchicalPlannerConfig& config() const { return config_; }
+  /// Seeds the global graph with a unified graph received from another robot (paper §IV-B); new
+  /// node ids start above the graph's. Returns the number of frontiers kept.
+  std::size_t seedGlobalGraph(const NavigationGraph& unified);
   const GainEvaluator& gainEvaluator() const { return gains_; }
   const GlobalGraph& globalGraph() const { return global_; }
   /// The unified graph of a cycle that declared a deployment (paper §IV-B); nullopt otherwise.

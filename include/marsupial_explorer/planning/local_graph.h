@@ -24,6 +24,12 @@ struct LocalGraphConfig {
   double node_height_m = 0.6;       //!< ground: node (body centre) height above the terrain [m]
   double max_edge_slope_rad = 0.9;  //!< ground: steepest edge (rise over run) kept [rad]
   std::uint32_t seed = 1;           //!< sampling seed (deterministic graphs)
+  //! samples snap to a world-fixed lattice of this spacing, so nodes recur across cycles and
+  //! the gain cache reuses their Φ while their frustum is unchanged [m]; 0 = no lattice.
+  //! Keep it above min_node_spacing_m.
+  double sample_lattice_m = 0.5;
+  //! neighbours by testing every pair instead of the kd-tree (the benchmark's baseline)
+  bool brute_force_neighbours = false;
   void validate() const;
 };
 

@@ -27,4 +27,9 @@ class PointIndex {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The same answer as PointIndex::radiusSearch by testing every point (a baseline).
+std::vector<std::size_t> bruteForceRadiusSearch(const std::vector<Vec3d>& points,
+                                                const Vec3d& query, double radius_m,
+                                                std::size_t max_results);
+
 }  // namespace me

@@ -1,0 +1,39 @@
+# graph_planner_node on the ground robot (Husky). Values are the core defaults unless said; see
+# docs/graph_planner_node.md for every parameter and docs/planner_tuning.md for the weights.
+mode: ground
+map_frame: map
+base_frame: base_link
+plan_rate_hz: 2.0              # peers plan at 4 Hz; 2 Hz leaves the 2-core Husky PC headroom
+transform_tolerance_s: 0.5     # LiDAR odometry publishes at 10 Hz: five missed updates is stale
+max_grid_age_s: 5.0            # the elevation node publishes at 2 Hz
+waypoint_lookahead_m: 2.0      # about two Husky lengths: smooth for a pure-pursuit follower
+handoff_enabled: true
+handoff:
+  service: /aerial/handoff_graph
+  initial_backoff_s: 0.5
+  max_backoff_s: 8.0
+  max_attempts: 20
+footprint_length_m: 0.99       # Husky bounding box B_G (paper §III-A)
+footprint_width_m: 0.67
+local_graph:
+  half_extent_xy_m: 10.0       # the 20 m box of the paper's experiments
+  max_nodes: 600
+  node_height_m: 0.6           # body centre above the terrain (Husky 0.39 m tall + clearance)
+  collision_radius_m: 0.3
+gain:
+  range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
+  phi_min: 0.6
+confidence:                    # eq. 7-8; chosen in docs/planner_tuning.md
+  w_g: 3.0
+  w_s: 3.0
+  w_v: 0.5
+  c_crit: 0.97
+  lambda: 1.0
+  unknown_traversability: 0.5  # unknown terrain is neither safe (1) nor fatal (0)
+deployment:
+  go_threshold: 0.9
+  phi_deploy: 0.8
+  hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
+tsdf:
+  voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
+  voxels_per_side: 8

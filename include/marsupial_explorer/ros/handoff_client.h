@@ -1,0 +1,61 @@
+// Ground side of the handoff (paper §IV-B): sends one HandoffGraph request at a time to the
+// aerial robot from a worker thread, retrying with exponential backoff while the service is
+// unreachable, until the request is accepted or refused (or the attempts run out). The planner
+// thread never blocks on the network. Thread-safe.
+#pragma once
+
+#include "marsupial_explorer/common/navigation_graph.h"
+
+#include <ros/ros.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace me {
+
+class HandoffClient {
+ public:
+  struct Config {
+    std::string service = "handoff_graph";  //!< the aerial robot's HandoffGraph service
+    double initial_backoff_s = 0.5;         //!< first wait after a failed call [s], > 0
+    double max_backoff_s = 8.0;             //!< the wait doubles up to this [s], >= initial
+    int max_attempts = 20;                  //!< then the handoff is given up, >= 1
+    void validate() const;
+  };
+  enum class State { kIdle, kSending, kAccepted, kRefused, kGaveUp };
+  struct Outcome {
+    State state = State::kIdle;
+    HandoffId id;
+    int attempts = 0;
+    std::string message;  //!< the aerial side's reason, or why it was given up
+    std::uint32_t frontiers_accepted = 0;
+  };
+
+  HandoffClient(ros::NodeHandle& nh, const Config& config);
+  ~HandoffClient();
+  HandoffClient(const HandoffClient&) = delete;
+  HandoffClient& operator=(const HandoffClient&) = delete;
+
+  /// Starts sending `request` unless one is in flight; returns false (and does nothing) then.
+  bool submit(const HandoffRequest& request);
+  Outcome outcome() const;
+
+ private:
+  void run();
+
+  Config config_;
+  ros::ServiceClient client_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<HandoffRequest> pending_;
+  Outcome outcome_;
+  bool stop_ = false;
+  std::thread worker_;
+};
+
+const char* handoffStateName(HandoffClient::State s);
+
+}  // namespace me

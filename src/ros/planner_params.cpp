@@ -1,0 +1,96 @@
+#include "marsupial_explorer/ros/planner_params.h"
+
+#include "marsupial_explorer/common/config_check.h"
+
+namespace me {
+
+void GraphPlannerParams::validate() {
+  planner.validate();
+  volume.validate();
+  layer.validate();
+}
+
+void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
+  HierarchicalPlannerConfig& c = out->planner;
+  std::string mode = plannerModeName(c.mode);
+  p->optional("mode", &mode);
+  checkOneOf(mode, {"ground", "aerial"}, "mode");
+  c.mode = mode == "aerial" ? PlannerMode::kAerial : PlannerMode::kGround;
+
+  LocalGraphConfig& l = c.local_graph;
+  int seed = static_cast<int>(l.seed);
+  p->optional("local_graph/half_extent_xy_m", &l.half_extent_xy_m)
+      .optional("local_graph/half_extent_z_m", &l.half_extent_z_m)
+      .optional("local_graph/max_nodes", &l.max_nodes)
+      .optional("local_graph/attempts_per_node", &l.attempts_per_node)
+      .optional("local_graph/min_node_spacing_m", &l.min_node_spacing_m)
+      .optional("local_graph/neighbour_radius_m", &l.neighbour_radius_m)
+      .optional("local_graph/max_neighbours", &l.max_neighbours)
+      .optional("local_graph/collision_radius_m", &l.collision_radius_m)
+      .optional("local_graph/node_height_m", &l.node_height_m)
+      .optional("local_graph/max_edge_slope_rad", &l.max_edge_slope_rad)
+      .optional("local_graph/sample_lattice_m", &l.sample_lattice_m)
+      .optional("local_graph/seed", &seed);
+  check(seed, GE, 0, "local_graph/seed");
+  l.seed = static_cast<std::uint32_t>(seed);
+
+  GainEvaluatorConfig& g = c.gain;
+  p->optional("gain/w_unknown", &g.gain.w_unknown)
+      .optional("gain/w_free", &g.gain.w_free)
+      .optional("gain/w_occupied", &g.gain.w_occupied)
+      .optional("gain/phi_min", &g.gain.phi_min)
+      .optional("gain/sensor_height_m", &g.sensor_height_m)
+      .optional("gain/cache_cell_m", &g.cache_cell_m);
+  FrustumConfig& f = out->volume.frustum;
+  p->optional("gain/horizontal_fov_rad", &f.horizontal_fov_rad)
+      .optional("gain/vertical_fov_rad", &f.vertical_fov_rad)
+      .optional("gain/range_m", &f.max_range_m)
+      .optional("gain/subsample_m", &f.subsample_m);
+  g.sensor_range_m = f.max_range_m;
+  c.global_graph.phi_min = g.gain.phi_min;
+
+  p->optional("clustering/dtw_threshold_m", &c.clustering.dtw_threshold_m)
+      .optional("clustering/resample_spacing_m", &c.clustering.resample_spacing_m);
+
+  ConfidenceConfig& k = c.confidence;
+  p->optional("confidence/w_g", &k.w_g)
+      .optional("confidence/w_s", &k.w_s)
+      .optional("confidence/w_v", &k.w_v)
+      .optional("confidence/c_crit", &k.c_crit)
+      .optional("confidence/lambda", &k.lambda)
+      .optional("confidence/unknown_traversability", &k.unknown_traversability);
+
+  DeploymentDetectorConfig& d = c.deployment;
+  p->optional("deployment/go_threshold", &d.go_threshold)
+      .optional("deployment/phi_deploy", &d.phi_deploy)
+      .optional("deployment/w_confidence", &d.w_confidence)
+      .optional("deployment/w_gain", &d.w_gain)
+      .optional("deployment/w_length", &d.w_length)
+      .optional("deployment/hysteresis_cycles", &d.hysteresis_cycles);
+
+  int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
+  p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)
+      .optional("global_graph/frontier_merge_radius_m", &c.global_graph.frontier_merge_radius_m)
+      .optional("global_graph/link_radius_m", &c.global_graph.link_radius_m)
+      .optional("global_graph/max_frontiers", &max_frontiers);
+  check(max_frontiers, GT, 0, "global_graph/max_frontiers");
+  c.global_graph.max_frontiers = static_cast<std::size_t>(max_frontiers);
+
+  p->optional("footprint_length_m", &c.footprint_length_m)
+      .optional("footprint_width_m", &c.footprint_width_m)
+      .optional("shortcut_radius_m", &c.shortcut_radius_m)
+      .optional("max_frontier_paths", &c.max_frontier_paths)
+      .optional("eval_spacing_m", &c.eval_spacing_m);
+
+  TsdfVolumetricMap::Config& v = out->volume;
+  p->optional("tsdf/unknown_is_occupied", &v.queries.unknown_is_occupied)
+      .optional("tsdf/min_weight", &v.queries.state.min_weight)
+      .optional("tsdf/occupied_distance_voxels", &v.queries.state.occupied_distance_voxels)
+      .optional("tsdf/band_below_m", &v.band_below_m)
+      .optional("tsdf/band_above_m", &v.band_above_m)
+      .optional("tsdf/revision_cell_m", &v.revision_cell_m)
+      .optional("tsdf/voxel_size_m", &out->layer.voxel_size_m)
+      .optional("tsdf/voxels_per_side", &out->layer.voxels_per_side);
+}
+
+}  // namespace me
