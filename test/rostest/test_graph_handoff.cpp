@@ -1,0 +1,214 @@
+// Talks to two running graph_handoff_node instances: /aerial has a prior T_map_aerialodom, /aerial2
+// must be co-localized first (a real Luminar scan as both robots' scans, a known transform apart).
+#include "luminar_scans.h"
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <marsupial_explorer/Colocalize.h>
+#include <marsupial_explorer/HandoffGraph.h>
+#include <marsupial_explorer/NavigationGraph.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+
+#include <cmath>
+
+namespace {
+
+namespace mmsg = ::marsupial_explorer;
+
+mmsg::HandoffGraph::Request validRequest(std::uint64_t id) {
+  mmsg::HandoffGraph::Request r;
+  r.id = id;
+  r.graph.header.frame_id = "map";
+  r.graph.level = mmsg::NavigationGraph::UNIFIED;
+  for (int i = 0; i < 5; ++i) {
+    mmsg::GraphNode n;
+    n.id = 100 + i;
+    n.position.x = i;
+    n.position.y = 0.5 * i;
+    n.position.z = 0.6;
+    n.is_frontier = i >= 3;
+    r.graph.nodes.push_back(n);
+    if (i > 0) {
+      mmsg::GraphEdge e;
+      e.from_id = 99 + i;
+      e.to_id = 100 + i;
+      e.length_m = 1.1f;
+      r.graph.edges.push_back(e);
+    }
+  }
+  r.deployment.header.frame_id = "map";
+  r.deployment.id = 1;
+  r.deployment.pose.position.x = 2.0;
+  r.deployment.pose.orientation.w = 1.0;
+  r.deployment.frontier_ids = {103, 104};
+  return r;
+}
+
+// Collects what one node instance publishes.
+struct Listener {
+  explicit Listener(const std::string& ns) {
+    ros::NodeHandle nh(ns);
+    graph_sub = nh.subscribe<mmsg::NavigationGraph>(
+        "unified_graph", 10,
+        [this](const mmsg::NavigationGraph::ConstPtr& m) { graphs.push_back(*m); });
+    log_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "handoff_log", 20,
+        [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) { logs.push_back(*m); });
+  }
+  std::string logValue(std::size_t i, const std::string& key) const {
+    for (const auto& kv : logs.at(i).status.at(0).values) {
+      if (kv.key == key) return kv.value;
+    }
+    return "";
+  }
+  ros::Subscriber graph_sub, log_sub;
+  std::vector<mmsg::NavigationGraph> graphs;
+  std::vector<diagnostic_msgs::DiagnosticArray> logs;
+};
+
+template <typename Pred>
+bool spinUntil(Pred done, double timeout_s = 10.0) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && !done() && ros::WallTime::now() < deadline) {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+  return done();
+}
+
+mmsg::HandoffGraph::Response call(const std::string& service, mmsg::HandoffGraph::Request req) {
+  mmsg::HandoffGraph srv;
+  srv.request = std::move(req);
+  EXPECT_TRUE(ros::service::call(service, srv));
+  return srv.response;
+}
+
+TEST(GraphHandoffNode, AcceptsTransformsRefusesAndAppliesOnce) {
+  Listener l("/aerial");
+  ASSERT_TRUE(ros::service::waitForService("/aerial/handoff_graph", ros::Duration(30.0)));
+  spinUntil([&] { return l.graph_sub.getNumPublishers() > 0 && l.log_sub.getNumPublishers() > 0; });
+
+  const auto ok = call("/aerial/handoff_graph", validRequest(7));
+  EXPECT_TRUE(ok.accepted) << ok.message;
+  EXPECT_EQ(ok.frontiers_accepted, 2u);
+  ASSERT_TRUE(spinUntil([&] { return l.graphs.size() == 1 && l.logs.size() == 1; }));
+  // Prior T_map_aerialodom = (1, 2, 0, yaw 90°): p_aerial = R(-90°) (p_map - (1, 2, 0)).
+  const auto& g = l.graphs[0];
+  EXPECT_EQ(g.header.frame_id, "aerial/odom");
+  ASSERT_EQ(g.nodes.size(), 5u);
+  EXPECT_NEAR(g.nodes[4].position.x, 2.0 - 2.0, 1e-9);  // p_map (4, 2, 0.6)
+  EXPECT_NEAR(g.nodes[4].position.y, -(4.0 - 1.0), 1e-9);
+  EXPECT_NEAR(g.nodes[4].position.z, 0.6, 1e-9);
+  EXPECT_NEAR(g.nodes[0].yaw, -M_PI / 2, 1e-9);
+  EXPECT_EQ(g.edges.size(), 4u);
+  EXPECT_EQ(l.logValue(0, "outcome"), "accepted");
+  EXPECT_EQ(l.logValue(0, "nodes"), "5");
+  EXPECT_GT(std::stoi(l.logValue(0, "payload_bytes")), 100);
+
+  // The same id again: the first answer, not applied again.
+  const auto again = call("/aerial/handoff_graph", validRequest(7));
+  EXPECT_TRUE(again.accepted);
+  EXPECT_EQ(again.message, ok.message);
+  ASSERT_TRUE(spinUntil([&] { return l.logs.size() == 2; }));
+  EXPECT_EQ(l.logValue(1, "outcome"), "repeated");
+
+  // Malformed graphs: refused with the reason, nothing published.
+  auto dup = validRequest(8);
+  dup.graph.nodes[2].id = 101;
+  auto dangling = validRequest(9);
+  mmsg::GraphEdge e;
+  e.from_id = 100;
+  e.to_id = 999;
+  dangling.graph.edges.push_back(e);
+  auto nan = validRequest(10);
+  nan.graph.nodes[1].position.y = std::nan("");
+  const std::vector<std::pair<mmsg::HandoffGraph::Request, std::string>> bad = {
+      {dup, "node id 101 is not unique"},
+      {dangling, "edge 100-999 names a node that does not exist"},
+      {nan, "node 101 has a non-finite pose"}};
+  for (const auto& [req, reason] : bad) {
+    const auto r = call("/aerial/handoff_graph", req);
+    EXPECT_FALSE(r.accepted);
+    EXPECT_NE(r.message.find(reason), std::string::npos) << r.message;
+  }
+  ASSERT_TRUE(spinUntil([&] { return l.logs.size() == 5; }));
+  EXPECT_EQ(l.logValue(2, "outcome"), "refused");
+  ros::WallDuration(0.5).sleep();
+  ros::spinOnce();
+  EXPECT_EQ(l.graphs.size(), 1u);  // no effect of the refused ones
+}
+
+sensor_msgs::PointCloud2 toCloud(const std::vector<me::Vec3f>& pts, const std::string& frame) {
+  sensor_msgs::PointCloud2 c;
+  c.header.frame_id = frame;
+  c.header.stamp = ros::Time::now();
+  sensor_msgs::PointCloud2Modifier mod(c);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(pts.size());
+  sensor_msgs::PointCloud2Iterator<float> x(c, "x"), y(c, "y"), z(c, "z");
+  for (const auto& p : pts) {
+    *x = p.x();
+    *y = p.y();
+    *z = p.z();
+    ++x, ++y, ++z;
+  }
+  return c;
+}
+
+TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
+  Listener l("/aerial2");
+  ros::NodeHandle nh("/aerial2");
+  ASSERT_TRUE(ros::service::waitForService("/aerial2/colocalize", ros::Duration(30.0)));
+  ASSERT_TRUE(ros::service::waitForService("/aerial2/handoff_graph", ros::Duration(30.0)));
+  // Before co-localization a handoff is refused but not remembered.
+  const auto early = call("/aerial2/handoff_graph", validRequest(21));
+  EXPECT_FALSE(early.accepted);
+  EXPECT_NE(early.message.find("not co-localized"), std::string::npos) << early.message;
+
+  const auto scans =
+      me::test::luminarScans(std::string(ME_SHARED_DATA_DIR) + "/luminar_highway_lidar.bag");
+  std::vector<me::Vec3f> aerial;
+  for (const auto& p : scans.at(3)) {
+    if (p.allFinite()) aerial.push_back(p);
+  }
+  const me::Transform T_map_aerial = me::makeTransformXyzYaw(-3.0, 4.0, 0.1, 2.2);
+  std::mt19937 rng(17);
+  const auto ground = me::test::movedCopy(aerial, T_map_aerial, 0.02f, &rng);
+  auto pub = nh.advertise<sensor_msgs::PointCloud2>("aerial_points", 1, true);
+  pub.publish(toCloud(aerial, "aerial/odom"));
+  mmsg::Colocalize srv;
+  srv.request.scan = toCloud(ground, "map");
+  bool ok = false;  // the node may not have the latched aerial scan yet
+  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+    ASSERT_TRUE(ros::service::call("/aerial2/colocalize", srv));
+    ok = srv.response.success;
+    if (!ok && srv.response.message.find("no aerial scan") == std::string::npos) break;
+    ros::WallDuration(0.5).sleep();
+  }
+  ASSERT_TRUE(ok) << srv.response.message;
+  const auto& t = srv.response.T_map_aerialodom.translation;
+  EXPECT_NEAR(t.x, -3.0, 0.1);
+  EXPECT_NEAR(t.y, 4.0, 0.1);
+  EXPECT_GT(srv.response.fitness, 0.0);
+
+  const auto r = call("/aerial2/handoff_graph", validRequest(21));
+  EXPECT_TRUE(r.accepted) << r.message;
+  ASSERT_TRUE(spinUntil([&] { return !l.graphs.empty(); }));
+  // p_aerial = T_map_aerial⁻¹ p_map, node 104 at (4, 2, 0.6) in map.
+  const me::Vec3d expected = T_map_aerial.inverse() * me::Vec3d(4.0, 2.0, 0.6);
+  const auto& p = l.graphs[0].nodes[4].position;
+  EXPECT_NEAR(p.x, expected.x(), 0.3);
+  EXPECT_NEAR(p.y, expected.y(), 0.3);
+  EXPECT_EQ(l.graphs[0].header.frame_id, "aerial/odom");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_graph_handoff");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
