@@ -29,7 +29,7 @@ const Maps& maps() {
     me::test::CorridorTsdfWorld w;
     w.corridors = {Rect{-3.0, 30.0, -3.0, 3.0}, Rect{4.0, 10.0, -30.0, 30.0}};  // 6 m mine drifts
     w.voxel_m = 0.1;
-    w.known_radius_m = 9.0;
+    w.known_radius_m = 13.0;  // the whole 20 m box is observed; frontiers lie beyond it
     return w;
   }());
   return m;
