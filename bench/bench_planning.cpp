@@ -87,6 +87,7 @@ void planningCycle(benchmark::State& state, bool baseline) {
   const double hits = static_cast<double>(planner.gainEvaluator().cacheHits() - hits0);
   const double misses = static_cast<double>(planner.gainEvaluator().cacheMisses() - misses0);
   state.counters["gain_cache_hit_rate"] = hits + misses > 0 ? hits / (hits + misses) : 0.0;
+  state.counters["gains_per_cycle"] = (hits + misses) / n;
 }
 
 // The map queries a cycle is made of, on the same map.
