@@ -1,6 +1,7 @@
 # me_ros: message conversions, parameter loading and the node classes. The only ROS-aware library.
 add_library(me_ros
   src/ros/conversions.cpp
+  src/ros/diagnostics.cpp
   src/ros/graph_markers.cpp
   src/ros/graph_visualizer_node.cpp
   src/ros/param_reader.cpp)

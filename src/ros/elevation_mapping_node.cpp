@@ -2,6 +2,7 @@
 
 #include "marsupial_explorer/elevation/elevation_map_io.h"
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/elevation_conversions.h"
 #include "marsupial_explorer/ros/param_reader.h"
 
@@ -153,14 +154,7 @@ void ElevationMappingNode::publishDiagnostics() {
   s.level = dropped_clouds > 0 ? diagnostic_msgs::DiagnosticStatus::WARN
                                : diagnostic_msgs::DiagnosticStatus::OK;
   s.message = dropped_clouds > 0 ? "some clouds dropped" : "ok";
-  auto add = [&s](const std::string& key, double v) {
-    diagnostic_msgs::KeyValue kv;
-    kv.key = key;
-    std::ostringstream os;
-    os << v;
-    kv.value = os.str();
-    s.values.push_back(kv);
-  };
+  auto add = [&s](const std::string& key, double v) { addValue(&s, key, v); };
   add("clouds_received", clouds_received_);
   add("clouds_integrated", clouds_integrated_);
   add("clouds_dropped_tf", clouds_dropped_tf_);

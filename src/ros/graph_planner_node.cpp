@@ -1,6 +1,7 @@
 #include "marsupial_explorer/ros/graph_planner_node.h"
 
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/param_reader.h"
 #include "marsupial_explorer/ros/planner_params.h"
 
@@ -307,12 +308,7 @@ void GraphPlannerNode::publishDiagnostics() {
   const bool drops = grids_dropped_ + block_updates_dropped_ > 0;
   s.level = drops ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
   s.message = status_;
-  auto add = [&s](const std::string& key, const std::string& value) {
-    diagnostic_msgs::KeyValue kv;
-    kv.key = key;
-    kv.value = value;
-    s.values.push_back(kv);
-  };
+  auto add = [&s](const std::string& key, const std::string& value) { addValue(&s, key, value); };
   add("cycles", std::to_string(cycles_));
   add("cycle_time_mean_ms", std::to_string(1e3 * cycle_time_.meanS()));
   add("cycle_time_max_ms", std::to_string(1e3 * cycle_time_.maxS()));

@@ -2,6 +2,7 @@
 
 #include "marsupial_explorer/common/colormap.h"
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/param_reader.h"
 #include "marsupial_explorer/tsdf/map_io.h"
 #include "marsupial_explorer/tsdf/tsdf_mesh.h"
@@ -311,14 +312,7 @@ void TravTsdfNode::publishDiagnostics() {
       dropped > 0 ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
   s.message =
       std::to_string(integrated_) + " clouds integrated, " + std::to_string(dropped) + " dropped";
-  auto add = [&s](const std::string& key, double v) {
-    diagnostic_msgs::KeyValue kv;
-    kv.key = key;
-    std::ostringstream os;
-    os << v;
-    kv.value = os.str();
-    s.values.push_back(kv);
-  };
+  auto add = [&s](const std::string& key, double v) { addValue(&s, key, v); };
   add("clouds_received", clouds_);
   add("clouds_integrated", integrated_);
   add("clouds_dropped", dropped);

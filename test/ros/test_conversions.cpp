@@ -1,6 +1,7 @@
 // Every message converts to its core type and back exactly (compared as serialized bytes, so NaN
 // layers must come back bit for bit), and malformed messages are refused.
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/diagnostics.h"
 
 #include "marsupial_explorer/common/transform.h"
 
@@ -199,6 +200,18 @@ TEST(Conversions, TransformRoundTrip) {
   bad = toMsg(T);
   bad.translation.y = std::nan("");
   EXPECT_THROW(fromMsg(bad), std::invalid_argument);
+}
+
+TEST(Diagnostics, AddValueFormatsNumbersAndKeepsOrder) {
+  diagnostic_msgs::DiagnosticStatus s;
+  addValue(&s, "count", 42.0);
+  addValue(&s, "mean_ms", 1.5);
+  addValue(&s, "state", "ok");
+  ASSERT_EQ(s.values.size(), 3u);
+  EXPECT_EQ(s.values[0].key, "count");
+  EXPECT_EQ(s.values[0].value, "42");
+  EXPECT_EQ(s.values[1].value, "1.5");
+  EXPECT_EQ(s.values[2].value, "ok");
 }
 
 }  // namespace
