@@ -39,8 +39,13 @@ TEST(GridTerrainMap, GroundHeightIsTheCellElevationAboveTheOrigin) {
   const auto h = map.groundHeight(-2.0 + 0.1 * 12 + 0.05, 0.0, 5.0);  // ix = 12
   ASSERT_TRUE(h.has_value());
   EXPECT_NEAR(*h, 0.25 + 0.12, 1e-6);
-  EXPECT_FALSE(map.groundHeight(-2.0 + 0.55, -2.0 + 0.55, 0.0).has_value());  // unknown cell
-  EXPECT_FALSE(map.groundHeight(2.05, 0.0, 0.0).has_value());                 // outside
+  // The unknown cell (5, 5) takes the mean of its known neighbours (ix 4..6 → 0.05 on average).
+  const auto filled = map.groundHeight(-2.0 + 0.55, -2.0 + 0.55, 0.0);
+  ASSERT_TRUE(filled.has_value());
+  EXPECT_NEAR(*filled, 0.25 + 0.05, 1e-6);
+  const GridTerrainMap no_fill(makeGrid(), 0.0);
+  EXPECT_FALSE(no_fill.groundHeight(-2.0 + 0.55, -2.0 + 0.55, 0.0).has_value());
+  EXPECT_FALSE(map.groundHeight(2.05, 0.0, 0.0).has_value());  // outside
   EXPECT_FALSE(map.groundHeight(std::nan(""), 0.0, 0.0).has_value());
 }
 

@@ -12,10 +12,12 @@ namespace me {
 class GridTerrainMap : public TerrainMap {
  public:
   /// Throws std::invalid_argument when the grid's layers and geometry disagree.
-  explicit GridTerrainMap(TraversabilityGrid grid);
+  /// `gap_fill_radius_m`: an unknown cell takes the mean of the known cells within this radius
+  /// (a LiDAR's rings leave gaps between them on a fine grid), >= 0.
+  explicit GridTerrainMap(TraversabilityGrid grid, double gap_fill_radius_m = 0.2);
 
-  /// The cell's elevation; nullopt outside the grid or where unknown. A 2.5D grid has one level,
-  /// so `z_hint` is not used.
+  /// The cell's elevation (or its gap fill); nullopt outside the grid or where unknown. A 2.5D
+  /// grid has one level, so `z_hint` is not used.
   std::optional<double> groundHeight(double x, double y, double z_hint) const override;
   FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
                                     double width_m) const override;
@@ -24,6 +26,7 @@ class GridTerrainMap : public TerrainMap {
  private:
   TraversabilityGrid grid_;
   FootprintQuery query_;
+  int gap_cells_ = 0;
 };
 
 }  // namespace me
