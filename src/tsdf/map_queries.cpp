@@ -7,6 +7,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace me {
 
 namespace {
@@ -39,6 +43,145 @@ class CachedReader {
   const Layer& layer_;
   std::array<Entry, kEntries> entries_;
 };
+
+/// floor(x) as an int, the same as static_cast<int>(std::floor(x)) for |x| < 2^31.
+inline int floorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<double>(i));
+}
+
+#if defined(__SSE2__)
+/// floorToInt of two doubles, into the two low lanes.
+inline __m128i floor2(__m128d p) {
+  const __m128i t = _mm_cvttpd_epi32(p);
+  const __m128d below = _mm_cmplt_pd(p, _mm_cvtepi32_pd(t));  // all ones where p < trunc(p)
+  return _mm_add_epi32(t, _mm_shuffle_epi32(_mm_castpd_si128(below), _MM_SHUFFLE(3, 3, 2, 0)));
+}
+/// floorToInt(o + k·s) for the four k in k01, k23 (the same IEEE operations as the scalar form).
+inline __m128i floor4(double o, double s, __m128d k01, __m128d k23) {
+  const __m128d ov = _mm_set1_pd(o), sv = _mm_set1_pd(s);
+  const __m128i a = floor2(_mm_add_pd(ov, _mm_mul_pd(k01, sv)));
+  return _mm_unpacklo_epi64(a, floor2(_mm_add_pd(ov, _mm_mul_pd(k23, sv))));
+}
+#endif
+
+/// Walks the frustum rays in chunks of samples: first the block and in-block index of every sample
+/// of the chunk (exactly floor(o + k·s) per axis, four samples at a time with SSE2), then their
+/// states, looking a block up (in a direct-mapped cache of block voxel pointers) only when it
+/// changes.
+class FrustumWalker {
+ public:
+  FrustumWalker(const Layer& layer, float occupied_distance_m, float min_weight)
+      : layer_(layer),
+        shift_(layer.blockShift()),
+        mask_(layer.voxelsPerSide() - 1),
+        occupied_distance_m_(occupied_distance_m),
+        min_weight_(min_weight) {
+    for (auto& e : entries_) e.index = Vec3i(std::numeric_limits<int>::min(), 0, 0);
+  }
+  void walkRay(const Vec3d& o, const Vec3d& s, int steps) {
+    for (int k0 = 1; k0 <= steps; k0 += kChunk) {
+      const int m = std::min(kChunk, steps - k0 + 1);
+      indices(o, s, k0, m);
+      if (classify(m)) return;
+    }
+  }
+  FrustumCounts counts() const {
+    FrustumCounts c;
+    c.unknown = n_[0];
+    c.free = n_[1];
+    c.occupied = n_[kOccupied];
+    return c;
+  }
+
+ private:
+  static constexpr int kChunk = 16;  // a multiple of 4
+  static constexpr int kOccupied = 2;
+  static constexpr std::size_t kEntries = 2048;
+  struct Entry {
+    Vec3i index;
+    const TsdfVoxel* voxels = nullptr;
+  };
+  int state(const TsdfVoxel* v) const {
+    if (!v || !(v->weight >= min_weight_)) return 0;
+    return v->distance < occupied_distance_m_ ? kOccupied : 1;
+  }
+  const TsdfVoxel* blockVoxels(const Vec3i& b) {
+    // Indexed by the low bits of each coordinate: no conflicts within a 16 x 16 x 8 block window.
+    Entry& e = entries_[(b.x() & 15) | ((b.y() & 15) << 4) | ((b.z() & 7) << 8)];
+    if (e.index != b) {
+      e.index = b;
+      const Block* block = layer_.block(b);
+      e.voxels = block ? block->data() : nullptr;
+    }
+    return e.voxels;
+  }
+  /// Counts the first m samples of the chunk; true when the ray stops (an occupied sample).
+  /// Counts in registers (not n_[st]: a store-to-load chain when states repeat).
+  bool classify(int m) {
+    std::size_t unknown = 0, free = 0;
+    bool stop = false;
+    for (int i = 0; i < m; ++i) {
+      if (bx_[i] != last_.x() || by_[i] != last_.y() || bz_[i] != last_.z()) {
+        last_ = Vec3i(bx_[i], by_[i], bz_[i]);
+        last_voxels_ = blockVoxels(last_);
+      }
+      const int st = state(last_voxels_ ? last_voxels_ + lin_[i] : nullptr);
+      unknown += st == 0;
+      free += st == 1;
+      if (st == kOccupied) {
+        stop = true;
+        break;
+      }
+    }
+    n_[0] += unknown;
+    n_[1] += free;
+    n_[kOccupied] += stop;
+    return stop;
+  }
+  void indices(const Vec3d& o, const Vec3d& s, int k0, int m);
+
+  const Layer& layer_;
+  const int shift_, mask_;
+  const float occupied_distance_m_, min_weight_;
+  std::size_t n_[3] = {0, 0, 0};
+  Vec3i last_{std::numeric_limits<int>::min(), 0, 0};
+  const TsdfVoxel* last_voxels_ = nullptr;
+  alignas(16) int bx_[kChunk], by_[kChunk], bz_[kChunk], lin_[kChunk];
+  std::array<Entry, kEntries> entries_;
+};
+
+#if defined(__SSE2__)
+void FrustumWalker::indices(const Vec3d& o, const Vec3d& s, int k0, int m) {
+  const __m128i sh = _mm_cvtsi32_si128(shift_), sh2 = _mm_cvtsi32_si128(2 * shift_);
+  const __m128i mask = _mm_set1_epi32(mask_);
+  for (int i = 0; i < m; i += 4) {
+    const int k = k0 + i;
+    const __m128d k01 = _mm_set_pd(k + 1, k), k23 = _mm_set_pd(k + 3, k + 2);
+    const __m128i x = floor4(o.x(), s.x(), k01, k23), y = floor4(o.y(), s.y(), k01, k23),
+                  z = floor4(o.z(), s.z(), k01, k23);
+    _mm_store_si128(reinterpret_cast<__m128i*>(bx_ + i), _mm_sra_epi32(x, sh));
+    _mm_store_si128(reinterpret_cast<__m128i*>(by_ + i), _mm_sra_epi32(y, sh));
+    _mm_store_si128(reinterpret_cast<__m128i*>(bz_ + i), _mm_sra_epi32(z, sh));
+    const __m128i yz = _mm_add_epi32(_mm_sll_epi32(_mm_and_si128(y, mask), sh),
+                                     _mm_sll_epi32(_mm_and_si128(z, mask), sh2));
+    _mm_store_si128(reinterpret_cast<__m128i*>(lin_ + i),
+                    _mm_add_epi32(_mm_and_si128(x, mask), yz));
+  }
+}
+#else
+void FrustumWalker::indices(const Vec3d& o, const Vec3d& s, int k0, int m) {
+  for (int i = 0; i < m; ++i) {
+    const double k = k0 + i;
+    const int x = floorToInt(o.x() + k * s.x()), y = floorToInt(o.y() + k * s.y()),
+              z = floorToInt(o.z() + k * s.z());
+    bx_[i] = x >> shift_;
+    by_[i] = y >> shift_;
+    bz_[i] = z >> shift_;
+    lin_[i] = (x & mask_) + ((y & mask_) << shift_) + ((z & mask_) << (2 * shift_));
+  }
+}
+#endif
 }  // namespace
 
 void FrustumConfig::validate() const {
@@ -139,35 +282,16 @@ FrustumCounts MapQueries::frustum(const Transform& T_W_S, const FrustumConfig& f
 
 FrustumCounts MapQueries::frustum(const Transform& T_W_S, const FrustumConfig& f,
                                   const std::vector<Vec3d>& directions_S) const {
-  FrustumCounts counts;
   const int steps = static_cast<int>(std::floor(f.max_range_m / f.subsample_m + 1e-9));
   const Vec3d o = T_W_S.translation();
   const double inv_vs = 1.0 / layer_.voxelSize();
-  CachedReader reader(layer_);
   const Vec3d o_v = o * inv_vs;
+  FrustumWalker walker(layer_, occupied_distance_m_, config_.state.min_weight);
   for (const Vec3d& d_S : directions_S) {
     const Vec3d step_W = (T_W_S.linear() * d_S) * (f.subsample_m * inv_vs);
-    // Consecutive samples mostly share a block: look blocks up only when the block changes.
-    Vec3i last(std::numeric_limits<int>::min(), 0, 0);
-    const Block* block = nullptr;
-    for (int k = 1; k <= steps; ++k) {
-      const Vec3d p = o_v + k * step_W;
-      const Vec3i g(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())),
-                    static_cast<int>(std::floor(p.z())));
-      const Vec3i b = layer_.blockOfVoxel(g);
-      if (b != last) {
-        last = b;
-        block = reader.block(b);
-      }
-      const VoxelState s = state(block ? &block->voxel(layer_.linearOfVoxel(g)) : nullptr);
-      if (s == VoxelState::kOccupied) {
-        ++counts.occupied;
-        break;
-      }
-      ++(s == VoxelState::kFree ? counts.free : counts.unknown);
-    }
+    walker.walkRay(o_v, step_W, steps);
   }
-  return counts;
+  return walker.counts();
 }
 
 bool MapQueries::edgeInCollision(const Vec3d& a, const Vec3d& b, double radius_m) const {
