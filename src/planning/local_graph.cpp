@@ -42,7 +42,8 @@ bool LocalGraphBuilder::sample(const PlanarPose& robot, const TerrainMap* terrai
   }
   if (config_.mode == PlannerMode::kGround) {
     // A random height hint samples every level (tunnel floor, stairs, a gallery above).
-    const auto ground = terrain->groundHeight(p.x(), p.y(), p.z());
+    auto ground = terrain->groundHeight(p.x(), p.y(), p.z());
+    if (!ground) ground = volume.surfaceHeight(p.x(), p.y(), p.z());  // beyond the terrain map
     if (!ground || std::abs(*ground - robot.position.z()) > config_.half_extent_z_m) return false;
     *out = Vec3d(p.x(), p.y(), *ground + config_.node_height_m);
   } else {

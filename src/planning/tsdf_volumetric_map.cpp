@@ -13,6 +13,7 @@ void TsdfVolumetricMap::Config::validate() const {
   frustum.validate();
   check(band_below_m, GT, band_above_m, "band_below_m");
   check(revision_cell_m, GT, 0.0, "revision_cell_m");
+  check(surface_search_m, GT, 0.0, "surface_search_m");
 }
 
 TsdfVolumetricMap::TsdfVolumetricMap(const Layer& layer, const Config& config)
@@ -41,6 +42,21 @@ bool TsdfVolumetricMap::isFree(const Vec3d& p, double radius_m) const {
 
 bool TsdfVolumetricMap::isSegmentFree(const Vec3d& a, const Vec3d& b, double radius_m) const {
   return a.allFinite() && b.allFinite() && !queries_->edgeInCollision(a, b, radius_m);
+}
+
+std::optional<double> TsdfVolumetricMap::surfaceHeight(double x, double y, double z_hint) const {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z_hint)) return std::nullopt;
+  const double vs = layer_.voxelSize();
+  const Vec3i top = layer_.voxelIndex(Vec3d(x, y, z_hint));
+  const int steps = static_cast<int>(std::ceil(config_.surface_search_m / vs));
+  bool free_above = false;
+  for (int k = 0; k <= steps; ++k) {
+    const Vec3i g(top.x(), top.y(), top.z() - k);
+    const VoxelState state = queries_->state(layer_.voxel(g));
+    if (state == VoxelState::kOccupied && free_above) return (g.z() + 1) * vs;
+    free_above = state == VoxelState::kFree;
+  }
+  return std::nullopt;
 }
 
 Vec3i TsdfVolumetricMap::regionOf(const Vec3d& p) const {

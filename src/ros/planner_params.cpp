@@ -89,6 +89,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("tsdf/band_below_m", &v.band_below_m)
       .optional("tsdf/band_above_m", &v.band_above_m)
       .optional("tsdf/revision_cell_m", &v.revision_cell_m)
+      .optional("tsdf/surface_search_m", &v.surface_search_m)
       .optional("tsdf/voxel_size_m", &out->layer.voxel_size_m)
       .optional("tsdf/voxels_per_side", &out->layer.voxels_per_side);
 }

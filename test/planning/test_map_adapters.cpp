@@ -164,6 +164,17 @@ TEST(TsdfVolumetricMap, RevisionChangesOnlyNearChangedBlocks) {
   EXPECT_NE(map.revision(near, 3.0), near1);
 }
 
+TEST(TsdfVolumetricMap, SurfaceHeightIsTheTopOfTheFloorUnderFreeSpace) {
+  const Layer layer = makeFloorLayer();
+  const TsdfVolumetricMap map(layer, TsdfVolumetricMap::Config{});
+  const auto h = map.surfaceHeight(0.55, -1.25, 1.5);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_NEAR(*h, 0.1, 1e-9);                                     // floor voxels fill z in [0, 0.1)
+  EXPECT_FALSE(map.surfaceHeight(0.55, -1.25, 5.5).has_value());  // unknown column above: too far
+  EXPECT_FALSE(map.surfaceHeight(10.0, 0.0, 1.0).has_value());    // outside the map
+  EXPECT_FALSE(map.surfaceHeight(std::nan(""), 0.0, 1.0).has_value());
+}
+
 TEST(TsdfVolumetricMap, ConfigIsValidated) {
   const Layer layer = makeFloorLayer();
   TsdfVolumetricMap::Config c;

@@ -47,6 +47,12 @@ class VolumetricMap {
   /// planner reuse gains whose frustum did not change. A map without such tracking returns a new
   /// value on every call (no caching).
   virtual std::uint64_t revision(const Vec3d& center, double radius_m) const = 0;
+  /// Height [m] of the top of the first occupied surface at or below `z_hint` in the column at
+  /// (x, y) that has observed free space above it; the ground planner's fall-back where the
+  /// terrain map has no cell. nullopt where the map cannot tell (the default).
+  virtual std::optional<double> surfaceHeight(double /*x*/, double /*y*/, double /*z_hint*/) const {
+    return std::nullopt;
+  }
 };
 
 }  // namespace me

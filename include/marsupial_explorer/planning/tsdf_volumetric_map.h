@@ -18,10 +18,11 @@ class TsdfVolumetricMap : public VolumetricMap {
  public:
   struct Config {
     MapQueries::Config queries;
-    FrustumConfig frustum;         //!< the sensor frustum of Φ (range, FOV, sub-sampling)
-    double band_below_m = 1.0;     //!< semantic footprint: voxels from pose z − this …
-    double band_above_m = 0.2;     //!< … up to pose z − this [m] (the floor under the body)
-    double revision_cell_m = 4.0;  //!< edge of the regions whose changes are counted [m], > 0
+    FrustumConfig frustum;          //!< the sensor frustum of Φ (range, FOV, sub-sampling)
+    double band_below_m = 1.0;      //!< semantic footprint: voxels from pose z − this …
+    double band_above_m = 0.2;      //!< … up to pose z − this [m] (the floor under the body)
+    double revision_cell_m = 4.0;   //!< edge of the regions whose changes are counted [m], > 0
+    double surface_search_m = 3.0;  //!< surfaceHeight looks this far below its hint [m], > 0
     void validate() const;
   };
 
@@ -36,6 +37,9 @@ class TsdfVolumetricMap : public VolumetricMap {
   /// The latest change tick among the regions the sphere's bounding box touches (or of the last
   /// whole-map change, if later).
   std::uint64_t revision(const Vec3d& center, double radius_m) const override;
+  /// Walks the column down from z_hint for at most surface_search_m; the top face of the first
+  /// occupied voxel below a free one.
+  std::optional<double> surfaceHeight(double x, double y, double z_hint) const override;
 
   /// Records that these blocks changed (e.g. a VoxelBlockArray update was applied).
   void markChanged(const std::vector<Vec3i>& block_indices);
