@@ -48,6 +48,7 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_semantic_fusion.cpp)
   target_compile_definitions(test_semantic_fusion_ros PRIVATE
     ME_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real")
+  target_link_libraries(test_semantic_fusion_ros me_ros)
   me_use_ros(test_semantic_fusion_ros)
 endif()
 

@@ -45,7 +45,7 @@ endif()
 add_library(me_sim_ros
   src/ros/sim_bag_writer.cpp
   src/ros/sim_conversions.cpp)
-target_link_libraries(me_sim_ros me_sim)
+target_link_libraries(me_sim_ros me_ros me_sim)
 me_use_ros(me_sim_ros)
 
 add_executable(make_bag src/tools/make_bag.cpp)

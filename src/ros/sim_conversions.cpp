@@ -1,5 +1,7 @@
 #include "marsupial_explorer/ros/sim_conversions.h"
 
+#include "marsupial_explorer/ros/conversions.h"
+
 #include <sensor_msgs/image_encodings.h>
 
 #include <cstring>
@@ -116,14 +118,7 @@ geometry_msgs::TransformStamped toTransformStamped(const Transform& T, const std
   m.header.frame_id = parent;
   m.header.stamp = stamp;
   m.child_frame_id = child;
-  const Quatd q(T.linear());
-  m.transform.translation.x = T.translation().x();
-  m.transform.translation.y = T.translation().y();
-  m.transform.translation.z = T.translation().z();
-  m.transform.rotation.x = q.x();
-  m.transform.rotation.y = q.y();
-  m.transform.rotation.z = q.z();
-  m.transform.rotation.w = q.w();
+  m.transform = toMsg(T);
   return m;
 }
 

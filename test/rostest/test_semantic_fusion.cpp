@@ -4,6 +4,8 @@
 // view lie on the recorded surfaces. Checks: no error in the diagnostics, only points inside the
 // camera's field of view get semantics, and their fraction matches the FOV overlap. Then bad
 // input (zero focal length, size mismatch, unknown encoding) is refused and counted.
+#include "marsupial_explorer/ros/conversions.h"
+
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -158,14 +160,7 @@ geometry_msgs::TransformStamped staticTf(const std::string& parent, const std::s
   m.header.frame_id = parent;
   m.child_frame_id = child;
   m.header.stamp = ros::Time::now();
-  const Eigen::Quaterniond q(T.linear());
-  m.transform.translation.x = T.translation().x();
-  m.transform.translation.y = T.translation().y();
-  m.transform.translation.z = T.translation().z();
-  m.transform.rotation.x = q.x();
-  m.transform.rotation.y = q.y();
-  m.transform.rotation.z = q.z();
-  m.transform.rotation.w = q.w();
+  m.transform = me::toMsg(T);
   return m;
 }
 
