@@ -82,7 +82,7 @@ include(cmake/testing.cmake)
 include(cmake/me_common.cmake)
 include(cmake/me_ros.cmake)
 # Core modules, each added by its own issue (OPTIONAL: a module not written yet is skipped).
-foreach(module sim elevation semantics tsdf planning handoff)
+foreach(module sim elevation semantics tsdf planning handoff mission evaluation)
   include(cmake/me_${module}.cmake OPTIONAL)
 endforeach()
 
