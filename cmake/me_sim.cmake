@@ -5,6 +5,7 @@ add_library(me_sim
   src/sim/material.cpp
   src/sim/point_cloud_fields.cpp
   src/sim/primitive.cpp
+  src/sim/ray_fan.cpp
   src/sim/reachability.cpp
   src/sim/rgbd_model.cpp
   src/sim/robot_model.cpp
@@ -28,6 +29,7 @@ install(TARGETS me_sim
 
 me_add_gtest(test_sim
   test/sim/test_ground_truth.cpp
+  test/sim/test_ray_fan.cpp
   test/sim/test_sensors.cpp
   test/sim/test_world.cpp
   LIBS me_sim)

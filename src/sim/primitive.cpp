@@ -111,6 +111,7 @@ Primitive Primitive::ramp(const Vec3d& foot, double yaw_rad, double slope_rad, d
 
 void Primitive::finalize() {
   axis_aligned = R_W_P.isIdentity(1e-12);
+  exact_identity = R_W_P == Mat3d::Identity();
   if (kind == Kind::kSphere) {
     aabb.min = center - Vec3d::Constant(radius_m);
     aabb.max = center + Vec3d::Constant(radius_m);
@@ -221,6 +222,28 @@ Vec3d Primitive::outwardNormal(const Vec3d& p_W) const {
   switch (kind) {
     case Kind::kBox:
     case Kind::kWedge: {
+      if (kind == Kind::kBox && exact_identity) {
+        // The same normal as below: multiplying by an exact identity changes at most the sign
+        // of a zero coordinate, which neither |p| nor p >= 0 sees, and R·n's zeros come out +0.
+        // activeAxis() spelled out on scalars (no indexed stores on this hot path).
+        const double px = p_W.x() - center.x(), py = p_W.y() - center.y(),
+                     pz = p_W.z() - center.z();
+        const double qx = std::abs(px) - half_m.x(), qy = std::abs(py) - half_m.y(),
+                     qz = std::abs(pz) - half_m.z();
+        int axis = 0;
+        double q_axis = qx, p_axis = px;
+        if (qy > q_axis) {
+          axis = 1;
+          q_axis = qy;
+          p_axis = py;
+        }
+        if (qz > q_axis) {
+          axis = 2;
+          p_axis = pz;
+        }
+        const double sign = p_axis >= 0.0 ? 1.0 : -1.0;
+        return Vec3d(axis == 0 ? sign : 0.0, axis == 1 ? sign : 0.0, axis == 2 ? sign : 0.0);
+      }
       const Vec3d p = R_W_P.transpose() * (p_W - center);
       double face_value = 0.0;
       const int axis = activeAxis(p, half_m, &face_value);

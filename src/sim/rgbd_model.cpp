@@ -1,11 +1,13 @@
 #include "marsupial_explorer/sim/rgbd_model.h"
 
 #include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/sim/ray_fan.h"
 #include "marsupial_explorer/sim/world_builder.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace me {
 namespace {
@@ -93,7 +95,10 @@ const NoiseLattice kLattice;
 
 }  // namespace
 
-double RgbdModel::texture(const Vec3d& p, double scale, double amplitude) {
+namespace {
+
+__attribute__((always_inline)) inline double textureAt(const Vec3d& p, double scale,
+                                                       double amplitude) {
   const double qx = p.x() / scale, qy = p.y() / scale, qz = p.z() / scale;
   const double fx = std::floor(qx), fy = std::floor(qy), fz = std::floor(qz);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy),
@@ -110,6 +115,19 @@ double RgbdModel::texture(const Vec3d& p, double scale, double amplitude) {
   return 1.0 + amplitude * (2.0 * acc - 1.0);
 }
 
+// std::round for 0 <= x < 2^52: x - trunc(x) is exact, so the half-way test is too.
+inline double roundNonNegative(double x) {
+  if (!(x < 4.5e15)) return std::round(x);
+  const double t = static_cast<double>(static_cast<std::int64_t>(x));
+  return x - t >= 0.5 ? t + 1.0 : t;
+}
+
+}  // namespace
+
+double RgbdModel::texture(const Vec3d& p, double scale, double amplitude) {
+  return textureAt(p, scale, amplitude);
+}
+
 RgbdFrame RgbdModel::render(const World& world, const Transform& T_W_C, std::uint64_t seed) const {
   const Config& c = config_;
   RgbdFrame f;
@@ -123,30 +141,56 @@ RgbdFrame RgbdModel::render(const World& world, const Transform& T_W_C, std::uin
   const Vec3d o = T_W_C.translation();
   const double cast = std::max(c.color_range_m, c.max_depth_m);
   const double inv_light2 = 1.0 / (c.headlight_range_m * c.headlight_range_m);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint64_t draw = rng.next();
-    const Vec3d d_W = R * rays_C_[k];
-    const auto hit = world.raycast(o, d_W, cast);
-    if (!hit) continue;
-    f.labels[k] = static_cast<std::uint8_t>(hit->terrain_class);
-    // Depth: z along the optical axis, noise sigma = k·z².
-    const double z = hit->distance_m * rays_C_[k].z();
-    const double z_noisy = z + c.depth_noise_per_m * z * z * rng.approxNormal();
-    if (z >= c.min_depth_m && z <= c.max_depth_m && z_noisy > 0.0) {
-      f.depth_mm[k] = static_cast<std::uint16_t>(std::min(65535.0, std::round(z_noisy * 1000.0)));
+  // All pixels share the origin: cast them through a RayFan (World::raycast()'s answers exactly),
+  // each kTile × kTile tile testing only the primitives that meet its pyramid. Pixels are still
+  // visited in order, as the noise draws are.
+  constexpr int kTile = 16;
+  const RayFan fan(world, o, cast);
+  const int W = K_.width, H = K_.height;
+  const int tiles_u = (W + kTile - 1) / kTile;
+  std::vector<std::vector<std::uint32_t>> candidates(tiles_u);
+  for (int v0 = 0; v0 < H; v0 += kTile) {
+    const int v1 = std::min(v0 + kTile, H) - 1;
+    for (int tu = 0; tu < tiles_u; ++tu) {
+      // The tile's pyramid widened by half a pixel: x / z in [x_lo, x_hi], y / z in [y_lo, y_hi].
+      const int u0 = tu * kTile, u1 = std::min(u0 + kTile, W) - 1;
+      const double x_lo = (u0 - 0.5 - K_.cx) / K_.fx, x_hi = (u1 + 0.5 - K_.cx) / K_.fx;
+      const double y_lo = (v0 - 0.5 - K_.cy) / K_.fy, y_hi = (v1 + 0.5 - K_.cy) / K_.fy;
+      const Vec3d n_C[4] = {Vec3d(1.0, 0.0, -x_lo), Vec3d(-1.0, 0.0, x_hi), Vec3d(0.0, 1.0, -y_lo),
+                            Vec3d(0.0, -1.0, y_hi)};
+      RayFan::Plane planes[4];
+      for (int i = 0; i < 4; ++i) planes[i].n_W = (R * n_C[i]).normalized();
+      fan.cull(planes, 4, nullptr, &candidates[tu]);
     }
-    if (hit->distance_m > c.color_range_m) continue;
-    const MaterialInfo& m = materialInfo(hit->material);
-    const double tex = texture(hit->point_W, m.texture_scale_m, m.texture_amplitude);
-    const double cos_inc = std::max(0.0, -hit->normal_W.dot(d_W));
-    const double d2 = hit->distance_m * hit->distance_m;
-    const double light = c.ambient + cos_inc / (1.0 + d2 * inv_light2);
-    const double gain = c.exposure * tex * light;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double noise =
-          c.pixel_noise *
-          ((static_cast<double>((draw >> (16 * ch)) & 0xFFFF) * (1.0 / 65535.0)) - 0.5) * 2.0;
-      f.rgb[3 * k + ch] = toByte(m.albedo_rgb[ch] * gain + noise);
+    for (int v = v0; v <= v1; ++v) {
+      for (int u = 0; u < W; ++u) {
+        const std::size_t k = static_cast<std::size_t>(v) * W + u;
+        const std::uint64_t draw = rng.next();
+        const Vec3d d_W = R * rays_C_[k];
+        const auto hit = fan.cast(d_W, candidates[u / kTile]);
+        if (!hit) continue;
+        f.labels[k] = static_cast<std::uint8_t>(hit->terrain_class);
+        // Depth: z along the optical axis, noise sigma = k·z².
+        const double z = hit->distance_m * rays_C_[k].z();
+        const double z_noisy = z + c.depth_noise_per_m * z * z * rng.approxNormal();
+        if (z >= c.min_depth_m && z <= c.max_depth_m && z_noisy > 0.0) {
+          f.depth_mm[k] =
+              static_cast<std::uint16_t>(std::min(65535.0, roundNonNegative(z_noisy * 1000.0)));
+        }
+        if (hit->distance_m > c.color_range_m) continue;
+        const MaterialInfo& m = materialInfo(hit->material);
+        const double tex = textureAt(hit->point_W, m.texture_scale_m, m.texture_amplitude);
+        const double cos_inc = std::max(0.0, -hit->normal_W.dot(d_W));
+        const double d2 = hit->distance_m * hit->distance_m;
+        const double light = c.ambient + cos_inc / (1.0 + d2 * inv_light2);
+        const double gain = c.exposure * tex * light;
+        for (int ch = 0; ch < 3; ++ch) {
+          const double noise =
+              c.pixel_noise *
+              ((static_cast<double>((draw >> (16 * ch)) & 0xFFFF) * (1.0 / 65535.0)) - 0.5) * 2.0;
+          f.rgb[3 * k + ch] = toByte(m.albedo_rgb[ch] * gain + noise);
+        }
+      }
     }
   }
   return f;

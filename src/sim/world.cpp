@@ -109,6 +109,14 @@ void World::addPatch(MaterialPatch patch) {
   if (patch.polygon.size() < 3) {
     throw std::invalid_argument("material patch '" + patch.name + "' needs >= 3 vertices");
   }
+  PatchBox b{kInf, -kInf, kInf, -kInf};
+  for (const Vec2d& v : patch.polygon) {
+    b.min_x = std::min(b.min_x, v.x());
+    b.max_x = std::max(b.max_x, v.x());
+    b.min_y = std::min(b.min_y, v.y());
+    b.max_y = std::max(b.max_y, v.y());
+  }
+  patch_boxes_.push_back(b);
   patches_.push_back(std::move(patch));
 }
 
@@ -185,8 +193,15 @@ Material World::surfaceMaterial(int prim, const Vec3d& p, const Vec3d& n) const 
     }
   }
   if (n.z() >= 0.5) {
-    for (auto it = patches_.rbegin(); it != patches_.rend(); ++it) {
-      if (it->contains(p)) return it->material;
+    for (std::size_t i = patches_.size(); i-- > 0;) {
+      // Outside the polygon's bounds contains() is false: no edge spans p.y, or p lies left of
+      // every edge an even number of them span (tol covers the rounding of the crossing x).
+      const PatchBox& b = patch_boxes_[i];
+      const double tol = 1e-9 * (1.0 + std::abs(b.min_x) + std::abs(b.max_x));
+      if (p.y() < b.min_y || p.y() >= b.max_y || p.x() < b.min_x - tol || p.x() > b.max_x + tol) {
+        continue;
+      }
+      if (patches_[i].contains(p)) return patches_[i].material;
     }
   }
   return m;

@@ -50,6 +50,8 @@ struct Primitive {
   Vec3d plane_normal_P = Vec3d::UnitZ();  //!< wedge cut plane, unit, local frame
   double plane_offset_m = 0.0;
   bool axis_aligned = true;  //!< R_W_P is the identity (fast path)
+  //! R_W_P is exactly the identity: rotating by it changes no value (outwardNormal fast path).
+  bool exact_identity = true;
   //! Material of a solid, or of a carved volume's floor (surfaces facing up into it).
   Material material = Material::kRock;
   Material wall_material = Material::kRock;  //!< carved volume: walls and ceiling

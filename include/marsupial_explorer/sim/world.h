@@ -59,6 +59,8 @@ struct WorldConfig {
   void validate() const;
 };
 
+class RayFan;
+
 class World {
  public:
   using Config = WorldConfig;
@@ -120,6 +122,7 @@ class World {
   Material surfaceMaterial(int primitive, const Vec3d& p_W, const Vec3d& normal_W) const;
 
  private:
+  friend class RayFan;  // casts many rays from one origin with the same arithmetic (ray_fan.h)
   struct Event;
   Hit makeHit(int prim, bool carve_exit, double t, const Ray& ray) const;
   std::vector<int> cellPrimitives(const Vec3i& cell) const;
@@ -130,6 +133,10 @@ class World {
   std::vector<Primitive> prims_;
   std::vector<int> carves_, solids_;
   std::vector<MaterialPatch> patches_;
+  struct PatchBox {  // xy bounds of a patch polygon: points outside are never contained
+    double min_x, max_x, min_y, max_y;
+  };
+  std::vector<PatchBox> patch_boxes_;  // parallel to patches_
   Aabb bounds_;
   bool finalized_ = false;
   // Uniform grid: cell (ix, iy, iz) lists cell_index_[cell_begin_[c] .. cell_begin_[c + 1]).
