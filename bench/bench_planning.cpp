@@ -1,9 +1,9 @@
 // One full planning cycle (paper §III-C) of the ground planner with a 600-node G_L in a 20 m box
 // on a cross junction of 6 m wide drifts (TSDF at 0.1 m + traversability grid at 0.1 m, through the
-// real map adapters): G_L, gains, Dijkstra, G_PW, DTW clustering, confidence. Between cycles a few
-// blocks ahead of the robot change, as after a scan. Baseline in the same run: brute-force
-// neighbour search and no gain cache. Stage times are counters (ms, mean per cycle). Run:
-// bench_planning --benchmark_repetitions=3 (Release, one core).
+// real map adapters): G_L, gains, Dijkstra, G_PW, DTW clustering, confidence. Between cycles a scan
+// update changes the layer (see ScanUpdate) and marks its blocks changed. Baseline in the same run:
+// brute-force neighbour search, no gain cache and no map memo. Stage times are counters (ms, mean
+// per cycle). Run: bench_planning --benchmark_repetitions=3 (Release, one core).
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
@@ -12,28 +12,115 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <ctime>
 #include <memory>
+#include <set>
+#include <string>
+#include <tuple>
 
 namespace {
 
 using me::test::Rect;
 
+me::test::CorridorTsdfWorld world(double known_radius_m) {
+  me::test::CorridorTsdfWorld w;
+  w.corridors = {Rect{-3.0, 30.0, -3.0, 3.0}, Rect{4.0, 10.0, -30.0, 30.0}};  // 6 m mine drifts
+  w.voxel_m = 0.1;
+  w.known_radius_m = known_radius_m;
+  return w;
+}
+
 struct Maps {
-  me::Layer layer;
+  me::Layer layer;           //!< observed within 13 m: the whole 20 m box, frontiers beyond it
+  me::Layer layer_advanced;  //!< the same, observed within 13.4 m (the frontier one scan later)
   me::GridTerrainMap terrain;
-  Maps(const me::test::CorridorTsdfWorld& w) : layer(w.layer()), terrain(w.grid(10.0, 0.1)) {}
+  Maps()
+      : layer(world(13.0).layer()),
+        layer_advanced(world(13.4).layer()),
+        terrain(world(13.0).grid(10.0, 0.1)) {}
 };
 
 const Maps& maps() {
-  static const Maps m([] {
-    me::test::CorridorTsdfWorld w;
-    w.corridors = {Rect{-3.0, 30.0, -3.0, 3.0}, Rect{4.0, 10.0, -30.0, 30.0}};  // 6 m mine drifts
-    w.voxel_m = 0.1;
-    w.known_radius_m = 13.0;  // the whole 20 m box is observed; frontiers lie beyond it
-    return w;
-  }());
+  static const Maps m;
   return m;
 }
+
+/// What a LiDAR scan from the standing robot does to the layer, alternating between two states so
+/// that every cycle sees the same amount of change:
+///  - every observed voxel within `reobserve_radius_m` of the robot is observed again (its weight
+///    changes, its state does not) — these blocks are all marked changed, as the TSDF node
+///    publishes them;
+///  - a person (0.4 × 0.4 × 1.7 m, occupied) walks across the drift 2 m ahead of the robot, one
+///    of five positions 0.4 m apart per scan (its old and new voxels change state);
+///  - with `frontier`: the observed region grows from 13 m to 13.4 m around the robot and back
+///    (the frontier within every outward frustum's reach changes state).
+class ScanUpdate {
+ public:
+  ScanUpdate(const Maps& m, me::Layer* layer, bool frontier) : maps_(m), layer_(layer) {
+    const double reobserve_radius_m = 10.0;
+    for (const auto& kv : m.layer.blocks()) {
+      const me::Vec3d c = (kv.first.cast<double>().array() + 0.5) * layer->blockSize();
+      if (c.head<2>().norm() <= reobserve_radius_m) reobserved_.push_back(kv.first);
+    }
+    if (frontier) {
+      for (const auto& kv : m.layer_advanced.blocks()) {
+        const me::Block* old = m.layer.block(kv.first);
+        if (old == nullptr || !(*old == *kv.second)) frontier_.push_back(kv.first);
+      }
+    }
+  }
+  /// Applies scan number `k` to the layer; the changed blocks into *changed.
+  void apply(int k, std::vector<me::Vec3i>* changed) {
+    changed->clear();
+    const float weight = k % 2 ? 11.f : 10.f;
+    for (const me::Vec3i& b : reobserved_) {
+      me::Block* block = layer_->block(b);
+      for (std::size_t i = 0; i < block->voxelCount(); ++i) {
+        if (block->voxel(i).weight > 0.f) block->voxel(i).weight = weight;
+      }
+      changed->push_back(b);
+    }
+    movePerson(k % 5, changed);
+    const me::Layer& source = k % 2 ? maps_.layer_advanced : maps_.layer;
+    for (const me::Vec3i& b : frontier_) {
+      const me::Block* from = source.block(b);
+      if (from == nullptr) {
+        layer_->removeBlock(b);
+      } else {
+        me::Block& to = layer_->allocateBlock(b);
+        for (std::size_t i = 0; i < to.voxelCount(); ++i) to.voxel(i) = from->voxel(i);
+      }
+      changed->push_back(b);
+    }
+  }
+  std::size_t frontierBlocks() const { return frontier_.size(); }
+
+ private:
+  void movePerson(int position, std::vector<me::Vec3i>* changed) {
+    for (const me::Vec3i& g : person_) {  // restore the voxels of the old position
+      *layer_->voxel(g) = *maps_.layer.voxel(g);
+      changed->push_back(layer_->blockOfVoxel(g));
+    }
+    person_.clear();
+    const me::Vec3d lo(1.8, -1.0 + 0.4 * position, 0.0), hi = lo + me::Vec3d(0.4, 0.4, 1.7);
+    for (me::Vec3i g = layer_->voxelIndex(lo); g.x() < layer_->voxelIndex(hi).x(); ++g.x()) {
+      for (g.y() = layer_->voxelIndex(lo).y(); g.y() < layer_->voxelIndex(hi).y(); ++g.y()) {
+        for (g.z() = layer_->voxelIndex(lo).z(); g.z() < layer_->voxelIndex(hi).z(); ++g.z()) {
+          me::TsdfVoxel* v = layer_->voxel(g);
+          v->distance = 0.f;  // on the surface: occupied
+          v->weight = 10.f;
+          person_.push_back(g);
+          changed->push_back(layer_->blockOfVoxel(g));
+        }
+      }
+    }
+  }
+
+  const Maps& maps_;
+  me::Layer* layer_;
+  std::vector<me::Vec3i> reobserved_, frontier_, person_;
+};
 
 me::HierarchicalPlannerConfig config(bool baseline) {
   me::HierarchicalPlannerConfig c;
@@ -44,25 +131,52 @@ me::HierarchicalPlannerConfig config(bool baseline) {
   return c;
 }
 
-void planningCycle(benchmark::State& state, bool baseline) {
+me::TsdfVolumetricMap::Config volumeConfig(bool baseline) {
+  me::TsdfVolumetricMap::Config c;
+  c.memoize = !baseline;
+  return c;
+}
+
+double threadCpuS() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::vector<me::Vec3i> unique(std::vector<me::Vec3i> blocks) {
+  std::set<std::tuple<int, int, int>> seen;
+  std::vector<me::Vec3i> out;
+  for (const auto& b : blocks) {
+    if (seen.emplace(b.x(), b.y(), b.z()).second) out.push_back(b);
+  }
+  return out;
+}
+
+void planningCycle(benchmark::State& state, bool baseline, bool frontier) {
   const Maps& m = maps();
-  me::TsdfVolumetricMap volume(m.layer, me::TsdfVolumetricMap::Config{});
+  me::Layer layer(m.layer);
+  ScanUpdate scan(m, &layer, frontier);
+  me::TsdfVolumetricMap volume(layer, volumeConfig(baseline));
   me::HierarchicalPlanner planner(config(baseline));
   const me::PlanarPose robot{me::Vec3d(0.0, 0.0, 0.4), 0.0};
-  // The blocks a scan from the robot would touch first: a 2 m cube ahead of it.
-  std::vector<me::Vec3i> scan_blocks;
-  for (double x = 1.0; x < 3.0; x += m.layer.blockSize()) {
-    for (double y = -1.0; y < 1.0; y += m.layer.blockSize()) {
-      scan_blocks.push_back(m.layer.blockOfVoxel(m.layer.voxelIndex(me::Vec3d(x, y, 0.5))));
-    }
-  }
-  planner.plan(robot, &m.terrain, volume);  // warm: the first cycle of a mission fills the cache
+  std::vector<me::Vec3i> changed;
+  int k = 0;
+  planner.plan(robot, &m.terrain, volume);  // warm: the first cycle of a mission fills the caches
   me::PlannerTiming sum;
-  std::size_t nodes = 0, paths = 0, cycles = 0;
+  std::size_t nodes = 0, paths = 0, cycles = 0, marked = 0;
   const auto hits0 = planner.gainEvaluator().cacheHits();
   const auto misses0 = planner.gainEvaluator().cacheMisses();
+  const auto memo0 = volume.memoStats();
+  double mark_s = 0.0;
   for (auto _ : state) {
-    volume.markChanged(scan_blocks);
+    state.PauseTiming();  // the scan's integration is the TSDF node's work, not the planner's
+    scan.apply(k++, &changed);
+    changed = unique(std::move(changed));
+    marked += changed.size();
+    state.ResumeTiming();
+    const double t0 = threadCpuS();
+    volume.markChanged(changed);  // the planner's side of a block update
+    mark_s += threadCpuS() - t0;
     const me::PlanResult r = planner.plan(robot, &m.terrain, volume);
     benchmark::DoNotOptimize(r.decision.utility);
     sum.local_graph_s += r.timing.local_graph_s;
@@ -76,6 +190,8 @@ void planningCycle(benchmark::State& state, bool baseline) {
     ++cycles;
   }
   const double n = static_cast<double>(cycles);
+  const auto memo = volume.memoStats();
+  state.counters["mark_changed_cpu_ms"] = 1e3 * mark_s / n;
   state.counters["local_graph_ms"] = 1e3 * sum.local_graph_s / n;
   state.counters["gains_ms"] = 1e3 * sum.gains_s / n;
   state.counters["dijkstra_ms"] = 1e3 * sum.dijkstra_s / n;
@@ -88,21 +204,84 @@ void planningCycle(benchmark::State& state, bool baseline) {
   const double misses = static_cast<double>(planner.gainEvaluator().cacheMisses() - misses0);
   state.counters["gain_cache_hit_rate"] = hits + misses > 0 ? hits / (hits + misses) : 0.0;
   state.counters["gains_per_cycle"] = (hits + misses) / n;
+  state.counters["blocks_marked"] = static_cast<double>(marked) / n;
+  state.counters["blocks_state_changed"] =
+      static_cast<double>(memo.blocks_state_changed - memo0.blocks_state_changed) / n;
+  // Frustum counts actually walked per cycle (the baseline walks one per gain).
+  state.counters["frusta_walked"] =
+      baseline ? (hits + misses) / n
+               : static_cast<double>(memo.frustum_misses - memo0.frustum_misses) / n;
+  state.counters["frusta_walked_unchanged"] =
+      static_cast<double>(memo.frusta_recomputed_same - memo0.frusta_recomputed_same) / n;
+  state.counters["collision_checks_new"] =
+      baseline ? 0.0 : static_cast<double>(memo.collision_misses - memo0.collision_misses) / n;
+  state.counters["collision_checks_walked"] =
+      baseline ? 0.0
+               : static_cast<double>(memo.collision_misses - memo0.collision_misses -
+                                     (memo.collision_box_passes - memo0.collision_box_passes)) /
+                     n;
 }
 
-// The map queries a cycle is made of, on the same map.
+// The memo must not change a single answer: the same scans through a memoised and a plain map
+// give the same graphs, gains and decisions (checked before the timed runs; fails the benchmark).
+void BM_MemoMatchesPlain(benchmark::State& state) {
+  const Maps& m = maps();
+  me::Layer layer_a(m.layer), layer_b(m.layer);
+  ScanUpdate scan_a(m, &layer_a, true), scan_b(m, &layer_b, true);
+  me::TsdfVolumetricMap memo(layer_a, volumeConfig(false)), plain(layer_b, volumeConfig(true));
+  me::HierarchicalPlannerConfig c = config(false);
+  c.gain.use_cache = false;  // the gain cache may reuse a gain from another yaw of the same bin
+  me::HierarchicalPlanner pa(c), pb(c);
+  const me::PlanarPose robot{me::Vec3d(0.0, 0.0, 0.4), 0.0};
+  std::vector<me::Vec3i> changed;
+  std::size_t compared = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < 8; ++k) {
+      const me::PlanResult a = pa.plan(robot, &m.terrain, memo);
+      const me::PlanResult b = pb.plan(robot, &m.terrain, plain);
+      bool same = a.local.nodes.size() == b.local.nodes.size() &&
+                  a.candidate.nodes.size() == b.candidate.nodes.size() &&
+                  a.paths.size() == b.paths.size() && a.decision.decision == b.decision.decision &&
+                  a.frontier_count == b.frontier_count &&
+                  a.local.graph.edgeCount() == b.local.graph.edgeCount() &&
+                  a.pathways.graph.edgeCount() == b.pathways.graph.edgeCount();
+      for (std::size_t i = 0; same && i < a.local.nodes.size(); ++i) {
+        same = a.local.nodes[i].volumetric_gain == b.local.nodes[i].volumetric_gain &&
+               a.local.nodes[i].position == b.local.nodes[i].position;
+      }
+      for (std::size_t i = 0; same && i < a.candidate.nodes.size(); ++i) {
+        same = a.candidate.nodes[i].volumetric_gain == b.candidate.nodes[i].volumetric_gain &&
+               a.candidate.nodes[i].confidence == b.candidate.nodes[i].confidence;
+      }
+      if (!same) {
+        state.SkipWithError(("memoised and plain map differ in cycle " + std::to_string(k)).c_str());
+        return;
+      }
+      compared += a.local.nodes.size() + a.candidate.nodes.size();
+      scan_a.apply(k, &changed);
+      memo.markChanged(unique(changed));
+      scan_b.apply(k, &changed);
+      plain.markChanged(unique(changed));
+    }
+  }
+  state.counters["nodes_compared"] = static_cast<double>(compared);
+  state.counters["frontier_blocks"] = static_cast<double>(scan_a.frontierBlocks());
+}
+BENCHMARK(BM_MemoMatchesPlain)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The map queries a cycle is made of, on the same map (plain, no memo).
 void BM_FrustumCount(benchmark::State& state) {
-  const me::TsdfVolumetricMap volume(maps().layer, me::TsdfVolumetricMap::Config{});
+  const me::TsdfVolumetricMap volume(maps().layer, volumeConfig(true));
   const me::Transform T = me::makeTransformXyzYaw(1.0, 0.0, 1.0, 0.3);
   for (auto _ : state) benchmark::DoNotOptimize(volume.frustumCounts(T));
 }
 void BM_SegmentFree(benchmark::State& state) {
-  const me::TsdfVolumetricMap volume(maps().layer, me::TsdfVolumetricMap::Config{});
+  const me::TsdfVolumetricMap volume(maps().layer, volumeConfig(true));
   const me::Vec3d a(0.0, 0.0, 0.8), b(1.4, 0.5, 0.8);
   for (auto _ : state) benchmark::DoNotOptimize(volume.isSegmentFree(a, b, 0.3));
 }
 void BM_SemanticFootprint(benchmark::State& state) {
-  const me::TsdfVolumetricMap volume(maps().layer, me::TsdfVolumetricMap::Config{});
+  const me::TsdfVolumetricMap volume(maps().layer, volumeConfig(true));
   const me::PlanarPose pose{me::Vec3d(2.0, 0.3, 0.8), 0.4};
   for (auto _ : state) benchmark::DoNotOptimize(volume.semanticFootprint(pose, 0.99, 0.67));
 }
@@ -110,10 +289,16 @@ BENCHMARK(BM_FrustumCount)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SegmentFree)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SemanticFootprint)->Unit(benchmark::kMicrosecond);
 
-void BM_PlanningCycle(benchmark::State& state) { planningCycle(state, false); }
-void BM_PlanningCycleBaseline(benchmark::State& state) { planningCycle(state, true); }
+void BM_PlanningCycle(benchmark::State& state) { planningCycle(state, false, false); }
+void BM_PlanningCycleBaseline(benchmark::State& state) { planningCycle(state, true, false); }
+void BM_PlanningCycleFrontierScan(benchmark::State& state) { planningCycle(state, false, true); }
+void BM_PlanningCycleFrontierScanBaseline(benchmark::State& state) {
+  planningCycle(state, true, true);
+}
 BENCHMARK(BM_PlanningCycle)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PlanningCycleFrontierScan)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PlanningCycleFrontierScanBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 
