@@ -16,6 +16,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
   p->optional("mode", &mode);
   checkOneOf(mode, {"ground", "aerial"}, "mode");
   c.mode = mode == "aerial" ? PlannerMode::kAerial : PlannerMode::kGround;
+  c.local_graph.mode = c.mode;  // the local graph samples for the same robot
 
   LocalGraphConfig& l = c.local_graph;
   int seed = static_cast<int>(l.seed);

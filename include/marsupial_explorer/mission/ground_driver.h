@@ -1,0 +1,83 @@
+// The simulated Husky of the closed-loop mission: unicycle kinematics with speed and acceleration
+// limits following a way point or a path (pure pursuit), on the true floor (height, pitch and roll
+// from the world), and a physical gate: before every sub-step the next footprint is checked
+// against the ground truth (TraversalCheck); a move it cannot make is refused, the robot stops and
+// reports "stuck" with the reason, so a planner that chose wrong is visible. Not thread-safe.
+#pragma once
+
+#include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/mission/traversal_check.h"
+
+#include <string>
+#include <vector>
+
+namespace me {
+
+struct GroundDriverConfig {
+  double max_linear_mps = 1.0;           //!< (0, 5]
+  double max_angular_radps = 1.5;        //!< (0, 10]
+  double max_linear_accel_mps2 = 1.0;    //!< > 0
+  double max_angular_accel_radps2 = 3.0; //!< > 0
+  double lookahead_m = 0.8;              //!< pure-pursuit carrot along a path, > 0
+  double goal_tolerance_m = 0.3;         //!< arrived within this distance (xy) [m], > 0
+  double turn_in_place_rad = 0.7;        //!< larger heading errors turn on the spot, (0, pi]
+  double heading_gain = 2.0;             //!< angular speed per rad of heading error [1/s], > 0
+  double max_substep_m = 0.05;           //!< translation checked per sub-step [m], > 0
+  void validate() const;
+};
+
+enum class DriveState { kIdle, kDriving, kArrived };
+const char* driveStateName(DriveState s);
+
+class GroundDriver {
+ public:
+  /// Starts at T_W_B_start's (x, y, yaw) on the floor nearest its z. `check` is kept by reference.
+  GroundDriver(const TraversalCheck& check, const GroundDriverConfig& config, const Vec3d& start_W,
+               double start_yaw_rad);
+
+  /// Drive to one point (xy; z picks nothing, the floor decides). Replaces any path.
+  void setGoal(const Vec3d& goal_W);
+  /// Follow a path (world frame); an empty path stops the robot (idle).
+  void setPath(const std::vector<Vec3d>& path_W);
+  /// Stop (decelerating) and forget the goal.
+  void clearGoal();
+
+  /// Advances by dt_s [s] (> 0).
+  void step(double dt_s);
+
+  /// T_W_B: base_link on the floor, yaw from the kinematics, pitch / roll from the floor.
+  const Transform& pose() const { return T_W_B_; }
+  double yaw() const { return yaw_; }
+  double linearSpeed() const { return v_; }   //!< body x [m/s]
+  double angularSpeed() const { return w_; }  //!< about body z [rad/s]
+  DriveState state() const { return state_; }
+  /// True from a refused move until the robot has moved 0.25 m away; stuckReason() says why.
+  bool stuck() const { return stuck_; }
+  const std::string& stuckReason() const { return stuck_reason_; }
+  std::size_t stuckEvents() const { return stuck_events_; }
+  std::size_t refusedSteps() const { return refused_steps_; }
+  double distanceDrivenM() const { return distance_m_; }
+  const GroundDriverConfig& config() const { return config_; }
+
+ private:
+  Vec2d target() const;  //!< the carrot point
+  double distanceToEnd() const;
+  void advanceProgress();
+  void updatePose();
+
+  const TraversalCheck* check_;
+  GroundDriverConfig config_;
+  Vec2d xy_;
+  double z_ = 0.0, yaw_ = 0.0, v_ = 0.0, w_ = 0.0;
+  Transform T_W_B_ = Transform::Identity();
+  std::vector<Vec2d> path_;  //!< empty: no goal
+  std::size_t segment_ = 0;  //!< progress along path_
+  DriveState state_ = DriveState::kIdle;
+  bool stuck_ = false;
+  Vec2d stuck_xy_ = Vec2d::Zero();
+  std::string stuck_reason_;
+  std::size_t stuck_events_ = 0, refused_steps_ = 0;
+  double distance_m_ = 0.0;
+};
+
+}  // namespace me

@@ -1,0 +1,200 @@
+#include "marsupial_explorer/mission/aerial_driver.h"
+
+#include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/common/transform.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace me {
+namespace {
+
+std::string where(const char* what, const Vec3d& p) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "%s at (%.2f, %.2f, %.2f)", what, p.x(), p.y(), p.z());
+  return buf;
+}
+
+}  // namespace
+
+void AerialDriverConfig::validate() const {
+  if (!mount_xyz_m.allFinite()) throw ConfigError("mount_xyz_m", "must be finite");
+  check(flight_height_m, GT, 0.0, "flight_height_m");
+  check(max_speed_mps, GT, 0.0, "max_speed_mps");
+  check(max_speed_mps, LE, 10.0, "max_speed_mps");
+  check(max_vertical_mps, GT, 0.0, "max_vertical_mps");
+  check(max_vertical_mps, LE, max_speed_mps, "max_vertical_mps");
+  check(max_accel_mps2, GT, 0.0, "max_accel_mps2");
+  check(max_yaw_rate_radps, GT, 0.0, "max_yaw_rate_radps");
+  check(radius_m, GT, 0.0, "radius_m");
+  check(clearance_margin_m, GE, 0.0, "clearance_margin_m");
+  check(endurance_s, GT, 0.0, "endurance_s");
+  check(goal_tolerance_m, GT, 0.0, "goal_tolerance_m");
+  check(landed_height_m, GT, 0.0, "landed_height_m");
+  check(max_substep_m, GT, 0.0, "max_substep_m");
+}
+
+const char* aerialStateName(AerialState s) {
+  switch (s) {
+    case AerialState::kMounted:
+      return "mounted";
+    case AerialState::kTakingOff:
+      return "taking_off";
+    case AerialState::kFlying:
+      return "flying";
+    case AerialState::kLanding:
+      return "landing";
+    case AerialState::kLanded:
+      return "landed";
+  }
+  return "?";
+}
+
+AerialDriver::AerialDriver(const World& world, const AerialDriverConfig& config,
+                           const Transform& T_W_G)
+    : world_(&world), gt_(world), config_(config) {
+  config_.validate();
+  if (!isValidTransform(T_W_G)) throw std::invalid_argument("AerialDriver: invalid ground pose");
+  T_W_A_ = T_W_G * Eigen::Translation3d(config_.mount_xyz_m);
+  yaw_ = yawOf(T_W_G);
+}
+
+double AerialDriver::floorBelow(const Vec3d& p) const {
+  double z = -std::numeric_limits<double>::infinity();
+  for (const GroundLevel& g : world_->groundLevels(p.x(), p.y())) {
+    if (g.z_m <= p.z() + 1e-6) z = g.z_m;
+  }
+  return z;
+}
+
+bool AerialDriver::launch() {
+  if (state_ != AerialState::kMounted) return false;
+  const Vec3d p = T_W_A_.translation();
+  double floor_z = p.z() - config_.mount_xyz_m.z(), ceiling = p.z() + config_.flight_height_m;
+  for (const GroundLevel& g : world_->groundLevels(p.x(), p.y())) {
+    if (g.z_m <= p.z() + 1e-6) {
+      floor_z = g.z_m;
+      ceiling = g.z_m + g.clearance_m;
+    }
+  }
+  const double need = config_.radius_m + config_.clearance_margin_m;
+  takeoff_z_ = std::max(p.z(), std::min(floor_z + config_.flight_height_m, ceiling - need));
+  state_ = AerialState::kTakingOff;
+  // Level off the mount's pitch and roll.
+  T_W_A_.linear() = Eigen::AngleAxisd(yaw_, Vec3d::UnitZ()).toRotationMatrix();
+  message_ = where("taking off", p);
+  return true;
+}
+
+void AerialDriver::setWaypoint(const Vec3d& p_W) {
+  if (!p_W.allFinite()) throw std::invalid_argument("AerialDriver: non-finite way point");
+  waypoint_ = p_W;
+}
+
+bool AerialDriver::tryMove(const Vec3d& next) {
+  const double need = config_.radius_m + config_.clearance_margin_m;
+  const double d_next = world_->signedDistance(next);
+  // Inside the margin (e.g. after a take-off under a low roof) only moves away are allowed.
+  if (d_next < need && d_next < world_->signedDistance(T_W_A_.translation())) {
+    ++refused_steps_;
+    if (!blocked_) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "refused: clearance %.2f m < %.2f m", d_next, need);
+      message_ = where(buf, next);
+    }
+    blocked_ = true;
+    return false;
+  }
+  blocked_ = false;
+  distance_m_ += (next - T_W_A_.translation()).norm();
+  T_W_A_.translation() = next;
+  min_clearance_m_ = std::min(min_clearance_m_, d_next);
+  return true;
+}
+
+void AerialDriver::step(double dt, const Transform& T_W_G) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("AerialDriver: dt must be > 0");
+  if (state_ == AerialState::kMounted) {
+    T_W_A_ = T_W_G * Eigen::Translation3d(config_.mount_xyz_m);
+    yaw_ = yawOf(T_W_G);
+    return;
+  }
+  if (state_ == AerialState::kLanded) {
+    vel_.setZero();
+    return;
+  }
+  const Vec3d p = T_W_A_.translation();
+  if (airborne()) {
+    flight_time_s_ += dt;
+    if (flight_time_s_ >= config_.endurance_s) {
+      state_ = AerialState::kLanding;
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "endurance of %.0f s spent: landing", config_.endurance_s);
+      message_ = where(buf, p);
+    }
+  }
+  // The velocity wanted in this state.
+  Vec3d v_des = Vec3d::Zero();
+  const double a = config_.max_accel_mps2;
+  if (state_ == AerialState::kTakingOff) {
+    const double dz = takeoff_z_ - p.z();
+    if (std::abs(dz) < 0.02 && std::abs(vel_.z()) < 0.05) {
+      state_ = AerialState::kFlying;
+      message_ = where("flying", p);
+    } else {
+      v_des.z() = std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
+    }
+  } else if (state_ == AerialState::kFlying && waypoint_) {
+    const Vec3d d = *waypoint_ - p;
+    const double dist = d.norm();
+    if (dist > 0.5 * config_.goal_tolerance_m) {
+      v_des = d / dist * std::min(config_.max_speed_mps, std::sqrt(2 * a * dist));
+      if (std::abs(v_des.z()) > config_.max_vertical_mps) {
+        v_des *= config_.max_vertical_mps / std::abs(v_des.z());
+      }
+    }
+  } else if (state_ == AerialState::kLanding) {
+    const double ground = floorBelow(p) + config_.landed_height_m;
+    const double dz = ground - p.z();
+    if (vel_.head<2>().norm() < 0.05 && std::abs(dz) < 0.02) {
+      state_ = AerialState::kLanded;
+      vel_.setZero();
+      message_ = where("landed: endurance spent", p);
+      return;
+    }
+    // Stop first, then descend.
+    if (vel_.head<2>().norm() < 0.05) {
+      v_des.z() = std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
+    }
+  }
+  Vec3d dv = v_des - vel_;
+  if (dv.norm() > a * dt) dv *= a * dt / dv.norm();
+  vel_ += dv;
+  if (vel_.norm() > config_.max_speed_mps) vel_ *= config_.max_speed_mps / vel_.norm();
+
+  // Move in checked sub-steps. Landing descends onto the floor on purpose: no margin check.
+  const Vec3d delta = vel_ * dt;
+  const int n = std::max(1, static_cast<int>(std::ceil(delta.norm() / config_.max_substep_m)));
+  for (int i = 0; i < n && delta.norm() > 0.0; ++i) {
+    const Vec3d next = T_W_A_.translation() + delta / n;
+    if (state_ == AerialState::kLanding) {
+      T_W_A_.translation() = next;
+      distance_m_ += delta.norm() / n;
+    } else if (!tryMove(next)) {
+      vel_.setZero();
+      break;
+    }
+  }
+  max_speed_ = std::max(max_speed_, vel_.norm());
+  // Face the horizontal motion, at most max_yaw_rate.
+  if (vel_.head<2>().norm() > 0.1) {
+    const double err = wrapAngle(std::atan2(vel_.y(), vel_.x()) - yaw_);
+    const double lim = config_.max_yaw_rate_radps * dt;
+    yaw_ = wrapAngle(yaw_ + std::clamp(err, -lim, lim));
+  }
+  T_W_A_.linear() = Eigen::AngleAxisd(yaw_, Vec3d::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace me
