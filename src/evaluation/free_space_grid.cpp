@@ -1,0 +1,214 @@
+#include "marsupial_explorer/evaluation/free_space_grid.h"
+
+#include "marsupial_explorer/common/config_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+namespace me {
+namespace {
+
+/// One free run of a column: floor z0 to ceiling z1.
+struct Run {
+  float z0 = 0.0f, z1 = 0.0f;
+};
+
+constexpr int kDx[4] = {1, -1, 0, 0};
+constexpr int kDy[4] = {0, 0, 1, -1};
+
+}  // namespace
+
+void FreeSpaceGrid::Config::validate() const {
+  check(voxel_size_m, GT, 0.0, "voxel_size_m");
+  check(deployment_depth_m, GT, 0.0, "deployment_depth_m");
+  check(aerial_clearance_m, GT, 0.0, "aerial_clearance_m");
+  check(min_region_m3, GE, 0.0, "min_region_m3");
+}
+
+FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, const Config& config)
+    : config_(config) {
+  config_.validate();
+  const Aabb& b = world.bounds();
+  if (!b.valid()) throw std::invalid_argument("FreeSpaceGrid: the world has no bounds");
+  const double s = config_.voxel_size_m;
+  origin_ = b.min;
+  for (int a = 0; a < 3; ++a) {
+    dims_[a] = std::max(1, static_cast<int>(std::ceil((b.max[a] - b.min[a]) / s)));
+  }
+  vol_ = s * s * s;
+  const std::size_t columns = static_cast<std::size_t>(dims_.x()) * dims_.y();
+
+  // 1. The free runs of every column, and which floors the ground robot reaches.
+  std::vector<Run> runs;
+  std::vector<std::uint32_t> begin(columns + 1, 0);
+  std::vector<std::uint8_t> seed;
+  for (int iy = 0; iy < dims_.y(); ++iy) {
+    for (int ix = 0; ix < dims_.x(); ++ix) {
+      const std::size_t c = static_cast<std::size_t>(iy) * dims_.x() + ix;
+      begin[c] = static_cast<std::uint32_t>(runs.size());
+      const double x = origin_.x() + (ix + 0.5) * s, y = origin_.y() + (iy + 0.5) * s;
+      for (const GroundLevel& g : world.groundLevels(x, y)) {
+        runs.push_back({static_cast<float>(g.z_m), static_cast<float>(g.z_m + g.clearance_m)});
+        seed.push_back(reach.stateAt(Vec3d(x, y, g.z_m), 0.15) ==
+                       ReachabilityMap::State::kReachable);
+      }
+    }
+  }
+  begin[columns] = static_cast<std::uint32_t>(runs.size());
+  auto connected = [&](std::size_t a, std::size_t b2) {
+    return std::min(runs[a].z1, runs[b2].z1) - std::max(runs[a].z0, runs[b2].z0) >=
+           config_.aerial_clearance_m;
+  };
+  auto forNeighbours = [&](std::size_t r, std::size_t c, auto&& fn) {
+    const int ix = static_cast<int>(c % dims_.x()), iy = static_cast<int>(c / dims_.x());
+    for (int d = 0; d < 4; ++d) {
+      const int jx = ix + kDx[d], jy = iy + kDy[d];
+      if (jx < 0 || jy < 0 || jx >= dims_.x() || jy >= dims_.y()) continue;
+      const std::size_t nc = static_cast<std::size_t>(jy) * dims_.x() + jx;
+      for (std::uint32_t nr = begin[nc]; nr < begin[nc + 1]; ++nr) {
+        if (connected(r, nr)) fn(nr, nc);
+      }
+    }
+  };
+  std::vector<std::uint32_t> column_of(runs.size());
+  for (std::size_t c = 0; c < columns; ++c) {
+    for (std::uint32_t r = begin[c]; r < begin[c + 1]; ++r)
+      column_of[r] = static_cast<std::uint32_t>(c);
+  }
+
+  // 2. Breadth-first distance from the reachable floors through free space a flyer fits.
+  constexpr int kUnset = std::numeric_limits<int>::max();
+  std::vector<int> steps(runs.size(), kUnset);
+  std::deque<std::size_t> queue;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (seed[r]) {
+      steps[r] = 0;
+      queue.push_back(r);
+    }
+  }
+  while (!queue.empty()) {
+    const std::size_t r = queue.front();
+    queue.pop_front();
+    forNeighbours(r, column_of[r], [&](std::size_t nr, std::size_t) {
+      if (steps[nr] != kUnset) return;
+      steps[nr] = steps[r] + 1;
+      queue.push_back(nr);
+    });
+  }
+  std::vector<std::uint8_t> beyond(runs.size(), 0);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const bool fits = runs[r].z1 - runs[r].z0 >= config_.aerial_clearance_m;
+    beyond[r] = fits && (steps[r] == kUnset || steps[r] * s >= config_.deployment_depth_m - 1e-9);
+  }
+
+  // 3. Connected regions beyond the barrier.
+  std::vector<std::int32_t> run_region(runs.size(), -1);
+  for (std::size_t r0 = 0; r0 < runs.size(); ++r0) {
+    if (!beyond[r0] || run_region[r0] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(region_voxels_.size());
+    region_voxels_.push_back(0);
+    run_region[r0] = id;
+    queue.push_back(r0);
+    while (!queue.empty()) {
+      const std::size_t r = queue.front();
+      queue.pop_front();
+      forNeighbours(r, column_of[r], [&](std::size_t nr, std::size_t) {
+        if (!beyond[nr] || run_region[nr] >= 0) return;
+        run_region[nr] = id;
+        queue.push_back(nr);
+      });
+    }
+  }
+
+  // 4. Voxels: free when the centre lies in a run; classified by that run.
+  flags_.assign(columns * dims_.z(), 0);
+  region_.assign(flags_.size(), -1);
+  for (std::size_t c = 0; c < columns; ++c) {
+    for (std::uint32_t r = begin[c]; r < begin[c + 1]; ++r) {
+      const int iz0 =
+          std::max(0, static_cast<int>(std::ceil((runs[r].z0 - origin_.z()) / s - 0.5)));
+      for (int iz = iz0; iz < dims_.z(); ++iz) {
+        const double zc = origin_.z() + (iz + 0.5) * s;
+        if (zc >= runs[r].z1) break;
+        if (zc < runs[r].z0) continue;
+        const std::size_t i = static_cast<std::size_t>(iz) * columns + c;
+        flags_[i] = kFree | (beyond[r] ? kBeyond : 0);
+        ++free_count_;
+        if (beyond[r]) {
+          ++beyond_count_;
+          region_[i] = run_region[r];
+          ++region_voxels_[run_region[r]];
+        }
+      }
+    }
+  }
+  // 5. Regions too small to need a flyer go back to the ground side; the rest are renumbered.
+  std::vector<std::int32_t> renumber(region_voxels_.size(), -1);
+  std::vector<std::size_t> kept;
+  for (std::size_t r = 0; r < region_voxels_.size(); ++r) {
+    if (region_voxels_[r] * vol_ >= config_.min_region_m3) {
+      renumber[r] = static_cast<std::int32_t>(kept.size());
+      kept.push_back(region_voxels_[r]);
+    }
+  }
+  for (std::size_t i = 0; i < flags_.size(); ++i) {
+    if (region_[i] < 0) continue;
+    region_[i] = renumber[region_[i]];
+    if (region_[i] < 0) {
+      flags_[i] &= static_cast<std::uint8_t>(~kBeyond);
+      --beyond_count_;
+    }
+  }
+  region_voxels_ = std::move(kept);
+}
+
+std::vector<Vec3d> FreeSpaceGrid::barrierPoints(const std::vector<Vec3d>& boundary_W) const {
+  const double s = config_.voxel_size_m;
+  const double radius = config_.deployment_depth_m + 2.0 * s;
+  const int n = static_cast<int>(std::ceil(radius / s));
+  std::vector<Vec3d> out;
+  for (const Vec3d& b : boundary_W) {
+    const Vec3i c = voxelOf(b);
+    bool near = false;
+    for (int dz = -n; dz <= n && !near; ++dz) {
+      for (int dy = -n; dy <= n && !near; ++dy) {
+        for (int dx = -n; dx <= n && !near; ++dx) {
+          const std::int64_t v = index(c + Vec3i(dx, dy, dz));
+          near = isBeyondBarrier(v) && (center(v) - b).norm() <= radius;
+        }
+      }
+    }
+    if (near) out.push_back(b);
+  }
+  return out;
+}
+
+std::int64_t FreeSpaceGrid::index(const Vec3i& v) const {
+  if ((v.array() < 0).any() || (v.array() >= dims_.array()).any()) return -1;
+  return (static_cast<std::int64_t>(v.z()) * dims_.y() + v.y()) * dims_.x() + v.x();
+}
+
+Vec3i FreeSpaceGrid::voxelOf(const Vec3d& p) const {
+  if (!p.allFinite()) return Vec3i::Constant(-1);
+  // Clamped to one voxel outside the grid so far points cannot overflow the cast.
+  const Vec3d q = ((p - origin_) / config_.voxel_size_m)
+                      .cwiseMax(Vec3d::Constant(-1.0))
+                      .cwiseMin(dims_.cast<double>());
+  return Vec3i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+               static_cast<int>(std::floor(q.z())));
+}
+
+std::int64_t FreeSpaceGrid::indexOf(const Vec3d& p) const {
+  if (!p.allFinite()) return -1;
+  return index(voxelOf(p));
+}
+
+Vec3d FreeSpaceGrid::center(std::int64_t i) const {
+  const std::int64_t nx = dims_.x(), ny = dims_.y();
+  const std::int64_t ix = i % nx, iy = (i / nx) % ny, iz = i / (nx * ny);
+  return origin_ + (Vec3d(ix, iy, iz) + Vec3d::Constant(0.5)) * config_.voxel_size_m;
+}
+
+}  // namespace me
