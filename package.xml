@@ -33,6 +33,7 @@
   <depend>cv_bridge</depend>
   <depend>image_transport</depend>
   <depend>message_filters</depend>
+  <depend>topic_tools</depend>
 
   <depend>eigen</depend>
   <depend>boost</depend>

@@ -15,6 +15,8 @@
          rviz         false   rviz with rviz/mission.rviz
          record_bag   ""      a bag path: record the mission (poses, commands, graphs, status)
          record_sensors false  also record the LiDAR clouds and camera images (large)
+         report_dir   ""      a directory: run mission_evaluator_node, which writes report.md,
+                              metrics.json and PNGs there at duration_s (and then ends the launch)
   -->
   <arg name="world" default="stairs_gallery"/>
   <arg name="seed" default="7"/>
@@ -25,6 +27,7 @@
   <arg name="rviz" default="false"/>
   <arg name="record_bag" default=""/>
   <arg name="record_sensors" default="false"/>
+  <arg name="report_dir" default=""/>
 
   <param name="use_sim_time" value="true"/>
 
@@ -51,6 +54,14 @@
   <rosparam param="/aerial/graph_handoff/T_map_aerialodom">[0.0, 0.0, 0.0, 0.0]</rosparam>
   <param name="/aerial/graph_handoff/publish_tf" value="false"/>
 
+  <node if="$(eval report_dir != '')" pkg="marsupial_explorer" type="mission_evaluator_node"
+        name="mission_evaluator" output="screen" required="true">
+    <param name="world" value="$(arg world)"/>
+    <param name="report_dir" value="$(arg report_dir)"/>
+    <param name="mission_duration_s" value="$(arg duration_s)"/>
+    <param name="exit_on_end" value="true"/>
+  </node>
+
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="mission_rviz"
         args="-d $(find marsupial_explorer)/rviz/mission.rviz"/>
 
@@ -58,7 +69,8 @@
        /aerial/odom /ground_truth/pose /ground_truth/aerial_pose /ground/planned_path
        /ground/way_point /aerial/planned_path /aerial/way_point /ground/status /aerial/status
        /ground/deployment_zone /aerial/deployment_zone /aerial/unified_graph /ground/handoff_log
-       /aerial/handoff_log /ground/local_graph /ground/candidate_graph /diagnostics"/>
+       /aerial/handoff_log /ground/local_graph /ground/candidate_graph /aerial/local_graph /ground/tsdf_blocks
+       /diagnostics"/>
   <arg name="sensor_topics" value="/ground/lidar/points /ground/camera/color/image_raw
        /ground/camera/color/camera_info /ground/camera/aligned_depth_to_color/image_raw
        /ground/camera/aligned_depth_to_color/camera_info /ground_truth/class_image
