@@ -63,4 +63,13 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_trav_tsdf_ros make_bag trav_tsdf_node)
   target_compile_definitions(test_trav_tsdf_ros PRIVATE
     ME_MAKE_BAG="$<TARGET_FILE:make_bag>" ME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # stairs_gallery through semantic_fusion_node (ONNX) and trav_tsdf_node: T^s against the truth.
+  add_rostest_gtest(test_trav_tsdf_stairs_ros test/rostest/trav_tsdf_stairs.test
+    test/rostest/test_trav_tsdf_stairs.cpp)
+  target_link_libraries(test_trav_tsdf_stairs_ros me_tsdf_ros me_sim)
+  me_use_ros(test_trav_tsdf_stairs_ros)
+  add_dependencies(test_trav_tsdf_stairs_ros make_bag trav_tsdf_node semantic_fusion_node)
+  target_compile_definitions(test_trav_tsdf_stairs_ros PRIVATE
+    ME_MAKE_BAG="$<TARGET_FILE:make_bag>" ME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,7 +1,6 @@
 // tsdf_integrate: scans (PCD, KITTI .bin, or PointCloud2 in a bag) → traversability TSDF, with
 // timings per scan, memory, optional map / OctoMap files, and an OctoMap insertPointCloud
 // comparison on the same scans (docs/trav_tsdf_node.md). No roscore needed.
-#include "marsupial_explorer/common/scoped_timer.h"
 #include "marsupial_explorer/ros/trav_tsdf_node.h"
 #include "marsupial_explorer/tsdf/map_io.h"
 #include "marsupial_explorer/tsdf/tsdf_integrator.h"
@@ -17,6 +16,8 @@
 #include <tf2_msgs/TFMessage.h>
 #include <boost/program_options.hpp>
 
+#include <time.h>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -28,6 +29,35 @@
 namespace po = boost::program_options;
 
 namespace {
+
+/// Wall-clock and this thread's CPU time of a section, summed over sections. CPU time is the
+/// figure to compare on a shared machine (wall time includes waiting for a core).
+class SectionClock {
+ public:
+  void start() {
+    wall0_ = now(CLOCK_MONOTONIC);
+    cpu0_ = now(CLOCK_THREAD_CPUTIME_ID);
+  }
+  void stop() {
+    last_wall_s_ = now(CLOCK_MONOTONIC) - wall0_;
+    last_cpu_s_ = now(CLOCK_THREAD_CPUTIME_ID) - cpu0_;
+    wall_s_ += last_wall_s_;
+    cpu_s_ += last_cpu_s_;
+  }
+  double wallS() const { return wall_s_; }
+  double cpuS() const { return cpu_s_; }
+  double lastWallS() const { return last_wall_s_; }
+  double lastCpuS() const { return last_cpu_s_; }
+
+ private:
+  static double now(clockid_t id) {
+    timespec t{};
+    clock_gettime(id, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  double wall0_ = 0.0, cpu0_ = 0.0, wall_s_ = 0.0, cpu_s_ = 0.0, last_wall_s_ = 0.0,
+         last_cpu_s_ = 0.0;
+};
 
 struct Scan {
   std::string name;
@@ -131,9 +161,10 @@ std::vector<Scan> readBag(const std::string& path, const std::string& topic,
   return scans;
 }
 
-double insertIntoOctomap(const std::vector<Scan>& scans, const std::vector<me::Transform>& poses,
-                         double voxel, double max_range, octomap::OcTree* tree) {
-  me::TimingStats t;
+SectionClock insertIntoOctomap(const std::vector<Scan>& scans,
+                               const std::vector<me::Transform>& poses, double max_range,
+                               octomap::OcTree* tree) {
+  SectionClock t;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     octomap::Pointcloud cloud;
     for (const me::Vec3f& p : scans[i].cloud.points) {
@@ -143,10 +174,13 @@ double insertIntoOctomap(const std::vector<Scan>& scans, const std::vector<me::T
                       static_cast<float>(q.z()));
     }
     const me::Vec3d o = poses[i].translation();
-    me::ScopedTimer timer(&t);
+    t.start();
     tree->insertPointCloud(cloud, octomap::point3d(o.x(), o.y(), o.z()), max_range);
+    t.stop();
+    std::printf("octomap scan %zu: %.2f ms (cpu %.2f ms), %zu nodes\n", i, 1e3 * t.lastWallS(),
+                1e3 * t.lastCpuS(), tree->size());
   }
-  return t.totalS();
+  return t;
 }
 
 struct Options {
@@ -181,37 +215,40 @@ std::vector<me::Transform> posesOf(const Options& o, const std::vector<Scan>& sc
   return poses;
 }
 
-/// Integrates every scan, printing one line each; returns the total integration time [s].
-double integrateAll(const Options& o, const std::vector<Scan>& scans,
+/// Integrates every scan, printing one line each; returns the integration times.
+SectionClock integrateAll(const Options& o, const std::vector<Scan>& scans,
                     const std::vector<me::Transform>& poses, const me::TsdfIntegratorConfig& ic,
                     me::Layer* layer) {
   auto integrator = me::makeTsdfIntegrator(ic, layer);
   me::RangeImage::Config rc;
   rc.max_range_m = static_cast<float>(o.max_range);
   rc.clearing_range_m = static_cast<float>(std::min(10.0, o.max_range));
-  me::TimingStats total;
+  SectionClock total;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     const me::TsdfInputCloud& c = scans[i].cloud;
-    me::ScopedTimer timer(&total);
+    total.start();
     const bool organised = c.rows > 1;
     me::RangeImage image(me::RangeImage::fitGeometry(c.points, organised ? c.rows : o.rows,
                                                      organised ? c.cols : o.cols),
                          rc);
     const std::size_t used = image.build(c.points, c.traversability);
     const me::TsdfIntegrationStats st = integrator->integrate(poses[i], image);
-    timer.stop();
-    std::printf("scan %zu (%s): %zu points, %zu used, %.2f ms, %zu blocks touched\n", i,
-                scans[i].name.c_str(), c.points.size(), used, 1e3 * total.lastS(),
-                st.blocks_touched);
+    total.stop();
+    std::printf(
+        "scan %zu (%s): %zu points, %zu used, %.2f ms (cpu %.2f ms), %zu blocks touched (%zu "
+        "projected), %zu voxel updates\n",
+        i, scans[i].name.c_str(), c.points.size(), used, 1e3 * total.lastWallS(),
+        1e3 * total.lastCpuS(), st.blocks_touched, st.blocks_projected, st.voxel_updates);
   }
   const double bytes = static_cast<double>(layer->memoryBytes());
   std::printf(
-      "tsdf: %zu scans, %.2f ms total, %.2f ms/scan; %zu blocks, %zu voxels, %.0f bytes "
-      "(%.2f bytes/voxel)\n",
-      scans.size(), 1e3 * total.totalS(), 1e3 * total.meanS(), layer->blockCount(),
+      "tsdf: %zu scans, %.2f ms total, %.2f ms/scan (cpu %.2f ms/scan); %zu blocks, %zu voxels, "
+      "%.0f bytes (%.2f bytes/voxel)\n",
+      scans.size(), 1e3 * total.wallS(), 1e3 * total.wallS() / static_cast<double>(scans.size()),
+      1e3 * total.cpuS() / static_cast<double>(scans.size()), layer->blockCount(),
       layer->voxelCount(), bytes,
       bytes / static_cast<double>(std::max<std::size_t>(1, layer->voxelCount())));
-  return total.totalS();
+  return total;
 }
 
 void run(const Options& o) {
@@ -227,7 +264,7 @@ void run(const Options& o) {
   me::TsdfIntegratorConfig ic;
   ic.method = o.method;
   ic.truncation_distance_m = static_cast<float>(o.truncation > 0.0 ? o.truncation : 3.0 * o.voxel);
-  const double ours_s = integrateAll(o, scans, poses, ic, &layer);
+  const SectionClock ours = integrateAll(o, scans, poses, ic, &layer);
   if (!o.out.empty()) {
     me::saveLayer(layer, o.out);
     std::printf("wrote %s\n", o.out.c_str());
@@ -238,10 +275,13 @@ void run(const Options& o) {
   }
   if (o.compare_octomap) {
     octomap::OcTree tree(o.voxel);
-    const double octo_s = insertIntoOctomap(scans, poses, o.voxel, o.max_range, &tree);
-    std::printf("octomap: %.2f ms total, %.2f ms/scan, %zu nodes\n", 1e3 * octo_s,
-                1e3 * octo_s / scans.size(), tree.size());
-    std::printf("ratio: %.2f\n", octo_s / std::max(1e-9, ours_s));
+    const SectionClock octo = insertIntoOctomap(scans, poses, o.max_range, &tree);
+    const double n = static_cast<double>(scans.size());
+    std::printf("octomap: %.2f ms total, %.2f ms/scan (cpu %.2f ms/scan), %zu nodes\n",
+                1e3 * octo.wallS(), 1e3 * octo.wallS() / n, 1e3 * octo.cpuS() / n, tree.size());
+    // CPU time: on a shared machine wall time also counts waiting for a core.
+    std::printf("ratio: %.2f\n", octo.cpuS() / std::max(1e-9, ours.cpuS()));
+    std::printf("wall-clock OctoMap / ours: %.2f\n", octo.wallS() / std::max(1e-9, ours.wallS()));
   }
 }
 

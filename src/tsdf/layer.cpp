@@ -4,8 +4,14 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace me {
+
+namespace {
+constexpr std::size_t kMinSlots = 8;
+}  // namespace
 
 bool TsdfVoxel::operator==(const TsdfVoxel& o) const {
   return std::memcmp(this, &o, sizeof(TsdfVoxel)) == 0;
@@ -32,6 +38,19 @@ Block::Block(const Vec3i& index, int voxels_per_side)
       n_(voxels_per_side),
       voxels_(static_cast<std::size_t>(voxels_per_side) * voxels_per_side * voxels_per_side) {}
 
+Block& Block::operator=(const Block& o) {
+  if (this == &o) return *this;
+  if (o.voxels_.size() != voxels_.size()) {
+    throw std::invalid_argument("Block: cannot assign a block of " +
+                                std::to_string(o.voxels_.size()) + " voxels to one of " +
+                                std::to_string(voxels_.size()));
+  }
+  index_ = o.index_;
+  std::copy(o.voxels_.begin(), o.voxels_.end(), voxels_.begin());  // storage stays in place
+  changed_ = o.changed_;
+  return *this;
+}
+
 bool Block::operator==(const Block& o) const {
   return index_ == o.index_ && n_ == o.n_ &&
          std::memcmp(voxels_.data(), o.voxels_.data(), voxels_.size() * sizeof(TsdfVoxel)) == 0;
@@ -53,6 +72,7 @@ Layer::Layer(const Config& config) : config_(config) {
   shift_ = config_.voxels_per_side == 8 ? 3 : 4;
   voxels_per_block_ = static_cast<std::size_t>(config_.voxels_per_side) * config_.voxels_per_side *
                       config_.voxels_per_side;
+  rebuildIndex(kMinSlots);
 }
 
 Layer::Layer(const Layer& o)
@@ -63,6 +83,34 @@ Layer::Layer(const Layer& o)
       voxels_per_block_(o.voxels_per_block_) {
   blocks_.reserve(o.blocks_.size());
   for (const auto& kv : o.blocks_) blocks_.emplace(kv.first, std::make_unique<Block>(*kv.second));
+  rebuildIndex(o.slots_.size());
+}
+
+Layer::Layer(Layer&& o)
+    : config_(o.config_),
+      inv_voxel_(o.inv_voxel_),
+      block_size_m_(o.block_size_m_),
+      shift_(o.shift_),
+      voxels_per_block_(o.voxels_per_block_),
+      blocks_(std::move(o.blocks_)),
+      slots_(std::move(o.slots_)),
+      slot_mask_(o.slot_mask_) {
+  o.clear();
+}
+
+Layer& Layer::operator=(Layer&& o) {
+  if (this != &o) {
+    config_ = o.config_;
+    inv_voxel_ = o.inv_voxel_;
+    block_size_m_ = o.block_size_m_;
+    shift_ = o.shift_;
+    voxels_per_block_ = o.voxels_per_block_;
+    blocks_ = std::move(o.blocks_);
+    slots_ = std::move(o.slots_);
+    slot_mask_ = o.slot_mask_;
+    o.clear();
+  }
+  return *this;
 }
 
 Layer& Layer::operator=(const Layer& o) {
@@ -80,39 +128,74 @@ Vec3i Layer::globalIndex(const Vec3i& block, std::size_t linear) const {
                block.z() * n + (l >> (2 * shift_)));
 }
 
-Block* Layer::block(const Vec3i& index) {
-  const auto it = blocks_.find(index);
-  return it == blocks_.end() ? nullptr : it->second.get();
-}
-
-const Block* Layer::block(const Vec3i& index) const {
-  const auto it = blocks_.find(index);
-  return it == blocks_.end() ? nullptr : it->second.get();
-}
-
 Block& Layer::allocateBlock(const Vec3i& index) {
-  auto& slot = blocks_[index];
-  if (!slot) slot = std::make_unique<Block>(index, config_.voxels_per_side);
-  return *slot;
+  if (const Slot* s = find(index)) return *s->block;
+  auto& owned = blocks_[index];
+  owned = std::make_unique<Block>(index, config_.voxels_per_side);
+  indexInsert(owned.get());
+  return *owned;
 }
 
-bool Layer::removeBlock(const Vec3i& index) { return blocks_.erase(index) > 0; }
-
-const TsdfVoxel* Layer::voxel(const Vec3i& g) const {
-  const Block* b = block(blockOfVoxel(g));
-  return b ? &b->voxel(linearOfVoxel(g)) : nullptr;
+bool Layer::removeBlock(const Vec3i& index) {
+  if (blocks_.erase(index) == 0) return false;
+  indexErase(index);
+  return true;
 }
 
-TsdfVoxel* Layer::voxel(const Vec3i& g) {
-  Block* b = block(blockOfVoxel(g));
-  return b ? &b->voxel(linearOfVoxel(g)) : nullptr;
+void Layer::clear() {
+  blocks_.clear();
+  rebuildIndex(kMinSlots);
+}
+
+void Layer::indexInsert(Block* block) {
+  // Grow at a load of 0.7 (linear probing stays short below it).
+  if (10 * (blocks_.size() + 1) > 7 * slots_.size()) {
+    rebuildIndex(2 * slots_.size());  // blocks_ already holds the new block
+    return;
+  }
+  std::size_t k = hashOf(block->index()) & slot_mask_;
+  while (slots_[k].used) k = (k + 1) & slot_mask_;
+  slots_[k] = Slot{block->index(), true, block, block->data()};
+}
+
+void Layer::indexErase(const Vec3i& index) {
+  std::size_t k = hashOf(index) & slot_mask_;
+  while (!(slots_[k].used && slots_[k].index == index)) {
+    if (!slots_[k].used) return;
+    k = (k + 1) & slot_mask_;
+  }
+  // Backward-shift deletion: move later entries of the probe run into the hole when their home
+  // slot lies at or before it (cyclically), so no tombstones are needed.
+  std::size_t hole = k;
+  for (std::size_t j = (hole + 1) & slot_mask_; slots_[j].used; j = (j + 1) & slot_mask_) {
+    const std::size_t home = hashOf(slots_[j].index) & slot_mask_;
+    if (((j - home) & slot_mask_) >= ((j - hole) & slot_mask_)) {
+      slots_[hole] = slots_[j];
+      hole = j;
+    }
+  }
+  slots_[hole] = Slot{};
+}
+
+void Layer::rebuildIndex(std::size_t capacity) {
+  capacity = std::max(capacity, kMinSlots);
+  while (10 * blocks_.size() > 7 * capacity) capacity *= 2;
+  slots_.assign(capacity, Slot{});
+  slot_mask_ = capacity - 1;
+  for (const auto& kv : blocks_) {
+    std::size_t k = hashOf(kv.first) & slot_mask_;
+    while (slots_[k].used) k = (k + 1) & slot_mask_;
+    slots_[k] = Slot{kv.first, true, kv.second.get(), kv.second->data()};
+  }
 }
 
 std::size_t Layer::memoryBytes() const {
-  // voxels + Block object + hash node (key, pointer, next, cached hash) + bucket pointer
+  // voxels + Block object + hash node (key, pointer, next, cached hash) + bucket pointer, plus
+  // the flat index.
   const std::size_t per_block = voxels_per_block_ * sizeof(TsdfVoxel) + sizeof(Block) +
                                 sizeof(Vec3i) + 3 * sizeof(void*) + sizeof(std::size_t);
-  return blocks_.size() * per_block + blocks_.bucket_count() * sizeof(void*);
+  return blocks_.size() * per_block + blocks_.bucket_count() * sizeof(void*) +
+         slots_.size() * sizeof(Slot);
 }
 
 std::vector<Vec3i> Layer::sortedBlockIndices() const {

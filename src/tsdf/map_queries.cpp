@@ -111,8 +111,7 @@ class FrustumWalker {
     Entry& e = entries_[(b.x() & 15) | ((b.y() & 15) << 4) | ((b.z() & 7) << 8)];
     if (e.index != b) {
       e.index = b;
-      const Block* block = layer_.block(b);
-      e.voxels = block ? block->data() : nullptr;
+      e.voxels = layer_.blockVoxels(b);
     }
     return e.voxels;
   }

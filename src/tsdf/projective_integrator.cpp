@@ -126,6 +126,7 @@ TsdfIntegrationStats ProjectiveTsdfIntegrator::integrate(const Transform& T_W_S,
         const bool existed = layer_->block(bi) != nullptr;
         Block& block = layer_->allocateBlock(bi);
         const std::size_t updates = integrateBlock(&block, T_S_W, image);
+        ++stats.blocks_projected;
         if (updates == 0 && !existed) {
           layer_->removeBlock(bi);
           continue;

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <stdexcept>
+#include <tuple>
 
 namespace me {
 namespace {
@@ -62,6 +65,63 @@ TEST(TsdfLayer, IndexingIsConsistentForNegativeCoordinates) {
   EXPECT_THROW(Layer(Layer::Config{0.1, 12}), ConfigError);
   EXPECT_THROW(Layer(Layer::Config{0.1, 32}), ConfigError);
   EXPECT_THROW(Layer(Layer::Config{0.0, 8}), ConfigError);
+}
+
+TEST(TsdfLayer, FlatIndexAgreesWithTheBlockMapUnderInsertsAndRemovals) {
+  // Random inserts and removals in a small box (long probe runs, wrap-around, backward shifts),
+  // checked against the owning map after every step; copies and moves keep a usable index.
+  Layer layer(Layer::Config{0.1, 8});
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> c(-6, 6);
+  std::map<std::tuple<int, int, int>, Block*> truth;
+  for (int step = 0; step < 6000; ++step) {
+    const Vec3i b(c(rng), c(rng), c(rng) / 3);
+    const auto key = std::make_tuple(b.x(), b.y(), b.z());
+    if (rng() % 3 == 0) {
+      EXPECT_EQ(layer.removeBlock(b), truth.erase(key) > 0);
+    } else {
+      Block& blk = layer.allocateBlock(b);
+      if (truth.count(key)) {
+        EXPECT_EQ(truth[key], &blk);
+      }
+      truth[key] = &blk;
+      blk.voxel(0).distance = static_cast<float>(b.x() + 100 * b.y() + 10000 * b.z());
+    }
+    if (step % 97 == 0 || step > 5900) {
+      ASSERT_EQ(layer.blockCount(), truth.size());
+      for (int x = -6; x <= 6; ++x) {
+        for (int y = -6; y <= 6; ++y) {
+          for (int z = -2; z <= 2; ++z) {
+            const auto it = truth.find(std::make_tuple(x, y, z));
+            const Block* got = layer.block(Vec3i(x, y, z));
+            ASSERT_EQ(got, it == truth.end() ? nullptr : it->second) << x << " " << y << " " << z;
+            if (got) {
+              EXPECT_EQ(layer.blockVoxels(Vec3i(x, y, z)), got->data());
+              EXPECT_EQ(layer.voxel(Vec3i(8 * x, 8 * y, 8 * z)), &got->voxel(0));
+            }
+          }
+        }
+      }
+    }
+  }
+  const Layer copy(layer);
+  EXPECT_TRUE(copy == layer);
+  for (const auto& kv : truth) {
+    const Vec3i b(std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first));
+    ASSERT_NE(copy.block(b), nullptr);
+    EXPECT_NE(copy.block(b), kv.second);  // its own blocks
+  }
+  Layer moved(std::move(layer));
+  EXPECT_TRUE(moved == copy);
+  EXPECT_EQ(layer.blockCount(), 0u);  // NOLINT(bugprone-use-after-move): left empty and usable
+  EXPECT_EQ(layer.block(Vec3i(0, 0, 0)), nullptr);
+  layer.allocateBlock(Vec3i(1, 2, 3));
+  EXPECT_NE(layer.block(Vec3i(1, 2, 3)), nullptr);
+  moved.clear();
+  EXPECT_EQ(moved.block(Vec3i(1, 2, 0)), nullptr);
+  // Assigning a block of another size would move its storage: refused.
+  Block small(Vec3i(0, 0, 0), 8), big(Vec3i(0, 0, 0), 16);
+  EXPECT_THROW(small = big, std::invalid_argument);
 }
 
 TEST(TsdfIntegrator, RejectsBadConfig) {

@@ -48,10 +48,13 @@ struct Vec3iHash {
   }
 };
 
-/// N³ voxels, x fastest: linear index = x + N·(y + N·z).
+/// N³ voxels, x fastest: linear index = x + N·(y + N·z). The voxel storage never moves after
+/// construction (Layer's index keeps a pointer to it): assigning a block of another size throws.
 class Block {
  public:
   Block(const Vec3i& index, int voxels_per_side);
+  Block(const Block&) = default;
+  Block& operator=(const Block& o);
   const Vec3i& index() const { return index_; }
   int voxelsPerSide() const { return n_; }
   std::size_t voxelCount() const { return voxels_.size(); }
@@ -71,6 +74,9 @@ class Block {
 };
 
 /// A hash map from block index to Block. Voxel (global index g) covers [g·s, (g+1)·s) per axis.
+/// The blocks are owned by an unordered_map (blocks(), for iteration); lookups go through a flat
+/// open-addressing index beside it (linear probing, a mixing integer hash, load ≤ 0.7) whose slots
+/// hold the block's voxel pointer, so a lookup is one hash and usually one cache line.
 class Layer {
  public:
   struct Config {
@@ -83,8 +89,8 @@ class Layer {
   explicit Layer(const Config& config);
   Layer(const Layer& o);
   Layer& operator=(const Layer& o);
-  Layer(Layer&&) = default;
-  Layer& operator=(Layer&&) = default;
+  Layer(Layer&& o);  //!< leaves o empty
+  Layer& operator=(Layer&& o);
 
   const Config& config() const { return config_; }
   double voxelSize() const { return config_.voxel_size_m; }
@@ -108,20 +114,38 @@ class Layer {
   Vec3d voxelCenter(const Vec3i& g) const { return (g.cast<double>().array() + 0.5) * voxelSize(); }
   Vec3i globalIndex(const Vec3i& block, std::size_t linear) const;
 
-  Block* block(const Vec3i& index);  //!< nullptr when not allocated
-  const Block* block(const Vec3i& index) const;
+  Block* block(const Vec3i& index) {  //!< nullptr when not allocated
+    const Slot* s = find(index);
+    return s ? s->block : nullptr;
+  }
+  const Block* block(const Vec3i& index) const {
+    const Slot* s = find(index);
+    return s ? s->block : nullptr;
+  }
+  /// The block's voxels (linear index as in Block), nullptr when not allocated; one lookup, no
+  /// load of the Block object.
+  const TsdfVoxel* blockVoxels(const Vec3i& index) const {
+    const Slot* s = find(index);
+    return s ? s->voxels : nullptr;
+  }
   Block& allocateBlock(const Vec3i& index);  //!< existing or new (all voxels unobserved)
   bool removeBlock(const Vec3i& index);
-  void clear() { blocks_.clear(); }
+  void clear();
 
-  const TsdfVoxel* voxel(const Vec3i& g) const;  //!< nullptr when its block is not allocated
-  TsdfVoxel* voxel(const Vec3i& g);
+  const TsdfVoxel* voxel(const Vec3i& g) const {  //!< nullptr when its block is not allocated
+    const Slot* s = find(blockOfVoxel(g));
+    return s ? s->voxels + linearOfVoxel(g) : nullptr;
+  }
+  TsdfVoxel* voxel(const Vec3i& g) {
+    const Slot* s = find(blockOfVoxel(g));
+    return s ? s->voxels + linearOfVoxel(g) : nullptr;
+  }
   const TsdfVoxel* voxelAt(const Vec3d& p_W) const { return voxel(voxelIndex(p_W)); }
 
   std::size_t blockCount() const { return blocks_.size(); }
   std::size_t voxelCount() const { return blocks_.size() * voxels_per_block_; }
   std::size_t voxelsPerBlock() const { return voxels_per_block_; }
-  /// Heap bytes held by voxels plus per-block overhead (Block object, hash node).
+  /// Heap bytes held by voxels plus per-block overhead (Block object, hash node, index slots).
   std::size_t memoryBytes() const;
   const BlockMap& blocks() const { return blocks_; }
   std::vector<Vec3i> sortedBlockIndices() const;  //!< lexicographic (x, y, z)
@@ -129,12 +153,42 @@ class Layer {
   bool operator==(const Layer& o) const;  //!< same geometry, blocks and voxels (not flags)
 
  private:
+  struct Slot {
+    Vec3i index = Vec3i::Zero();
+    bool used = false;
+    Block* block = nullptr;
+    TsdfVoxel* voxels = nullptr;
+  };
+  static std::size_t hashOf(const Vec3i& i) {
+    std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.x())) *
+                          0x9E3779B97F4A7C15ull +
+                      static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.y())) *
+                          0xC2B2AE3D27D4EB4Full +
+                      static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.z())) *
+                          0x165667B19E3779F9ull;
+    h ^= h >> 29;
+    h *= 0xBF58476D1CE4E5B9ull;
+    return static_cast<std::size_t>(h ^ (h >> 32));
+  }
+  const Slot* find(const Vec3i& index) const {
+    for (std::size_t k = hashOf(index) & slot_mask_;; k = (k + 1) & slot_mask_) {
+      const Slot& s = slots_[k];
+      if (!s.used) return nullptr;
+      if (s.index == index) return &s;
+    }
+  }
+  void indexInsert(Block* block);
+  void indexErase(const Vec3i& index);
+  void rebuildIndex(std::size_t capacity);
+
   Config config_;
   double inv_voxel_;
   double block_size_m_;
   int shift_;
   std::size_t voxels_per_block_;
   BlockMap blocks_;
+  std::vector<Slot> slots_;  //!< power-of-two size, never full
+  std::size_t slot_mask_ = 0;
 };
 
 }  // namespace me

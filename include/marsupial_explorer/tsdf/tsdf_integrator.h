@@ -38,6 +38,7 @@ struct TsdfIntegrationStats {
   std::size_t voxel_updates = 0;
   std::size_t blocks_touched = 0;
   std::size_t blocks_allocated = 0;
+  std::size_t blocks_projected = 0;  //!< projective: candidate blocks whose voxels were projected
 };
 
 class TsdfIntegrator {
