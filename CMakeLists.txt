@@ -31,6 +31,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_eigen
   tf2_ros
   tf2_sensor_msgs
+  topic_tools
   visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem program_options)
@@ -45,6 +46,7 @@ add_message_files(FILES
   DeploymentZone.msg
   GraphEdge.msg
   GraphNode.msg
+  HandoffLog.msg
   NavigationGraph.msg
   TraversabilityGrid.msg
   VoxelBlock.msg
@@ -63,7 +65,7 @@ catkin_package(
   CATKIN_DEPENDS
     cv_bridge diagnostic_msgs geometry_msgs image_transport message_filters message_runtime
     nav_msgs pcl_conversions rosbag roscpp sensor_msgs std_msgs std_srvs tf2 tf2_eigen tf2_ros
-    tf2_sensor_msgs visualization_msgs
+    tf2_sensor_msgs topic_tools visualization_msgs
   DEPENDS Boost EIGEN3)
 
 # Core libraries (no ROS) see only include/ and Eigen; ROS targets add catkin's paths with

@@ -18,6 +18,11 @@ me_add_gtest(test_scan_colocalizer test/handoff/test_scan_colocalizer.cpp LIBS m
 if(TARGET test_scan_colocalizer)
   me_use_ros(test_scan_colocalizer)
 endif()
+# Both robots' scans ray-cast in the simulated worlds (me_sim): the issue's 20-case bound.
+if(TARGET me_sim)
+  me_add_gtest(test_colocalize_sim test/handoff/test_colocalize_sim.cpp
+    LIBS me_handoff me_sim yaml-cpp)
+endif()
 
 # Offline tool (no roscore): two scan files -> T_target_source, fitness, time.
 add_executable(colocalize src/tools/colocalize.cpp)
@@ -48,6 +53,41 @@ if(CATKIN_ENABLE_TESTING)
     ME_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real")
   me_use_ros(test_graph_handoff_ros)
   add_dependencies(test_graph_handoff_ros graph_handoff_node)
+endif()
+
+# The mission over two namespaces (ground.launch + aerial.launch on a stairs_gallery bag, deployment
+# -> handoff -> aerial frontiers beyond the barrier, 53 s). Off by default until the planner's
+# stairs_gallery calibration lands (docs/graph_handoff_node.md); -DME_MISSION_HANDOFF_TEST=ON.
+option(ME_MISSION_HANDOFF_TEST "register the mission_handoff rostest" OFF)
+if(CATKIN_ENABLE_TESTING AND ME_MISSION_HANDOFF_TEST AND TARGET me_sim_ros
+   AND TARGET graph_planner_node)
+  add_rostest_gtest(test_mission_handoff_ros test/rostest/mission_handoff.test
+    test/rostest/test_mission_handoff.cpp)
+  target_link_libraries(test_mission_handoff_ros me_sim_ros)
+  target_compile_definitions(test_mission_handoff_ros PRIVATE ME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  me_use_ros(test_mission_handoff_ros)
+  add_dependencies(test_mission_handoff_ros graph_handoff_node graph_planner_node trav_tsdf_node
+    elevation_mapping_node semantic_fusion_node)
+endif()
+
+# Two hosts in two network namespaces, one master, the link cut during a handoff (needs root:
+# skipped otherwise). The binary is also the ground-side program it starts in a namespace.
+if(TARGET me_planning_ros)
+  me_add_gtest(test_link_cut test/handoff/test_link_cut.cpp LIBS me_planning_ros)
+  if(TARGET test_link_cut)
+    me_use_ros(test_link_cut)
+    add_dependencies(test_link_cut graph_handoff_node)
+    target_compile_definitions(test_link_cut PRIVATE
+      ME_GRAPH_HANDOFF_NODE="$<TARGET_FILE:graph_handoff_node>")
+  endif()
+endif()
+
+# The two robots' launch files (launch/ground.launch, launch/aerial.launch): every node,
+# package and argument resolves.
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/aerial.launch)
+  roslaunch_add_file_check(launch/ground.launch)
 endif()
 
 install(TARGETS me_handoff me_handoff_ros

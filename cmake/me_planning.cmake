@@ -39,6 +39,10 @@ if(TARGET me_elevation AND TARGET me_tsdf)
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   me_add_gtest(test_planning_maps test/planning/test_map_adapters.cpp LIBS me_planning_maps)
+  # The planner on maps built from simulated scans (issue 7's three worlds, 10 seeds each).
+  if(TARGET me_sim)
+    me_add_gtest(test_planner_sim test/planning/test_planner_sim.cpp LIBS me_planning_maps me_sim)
+  endif()
   me_add_benchmark(bench_planning bench/bench_planning.cpp LIBS me_planning_maps)
   if(TARGET bench_planning)
     target_include_directories(bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/test/planning)

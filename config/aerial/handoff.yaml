@@ -11,18 +11,23 @@ limits:
   max_nodes: 5000
   max_edges: 20000
   max_abs_coordinate_m: 10000.0
-colocalizer:                  # ScanColocalizer (docs/bench_handoff.md for the timings)
+colocalizer:                  # ScanColocalizer (docs/graph_handoff_node.md, docs/benchmarks.md)
+  # Chosen on the simulated two-robot scans (test_colocalize_sim, 20 cases in tunnel_junction and
+  # stairs_gallery): the two robots see the tunnel from different heights and poses, so the
+  # features must be finer and the matches not mutual, and the point-to-point RMSE of two
+  # different samplings is only below accept_rmse_m on a 0.2 m grid (0.4 m: 0.15-0.18 m when
+  # aligned). With the core defaults (1.0 / 2.0 / 3.5 m, mutual, 0.4 m) 5 of 20 passed.
   max_range_m: 45.0
-  feature_voxel_size_m: 1.0
-  normal_radius_m: 2.0
-  feature_radius_m: 3.5
-  mutual_matches: true
+  feature_voxel_size_m: 0.6
+  normal_radius_m: 1.2
+  feature_radius_m: 2.5
+  mutual_matches: false
   ransac_max_iterations: 50000
   ransac_confidence: 0.9999
   ransac_inlier_distance_m: 1.5
   ransac_edge_similarity: 0.9
   ransac_min_inliers: 6
-  voxel_size_m: 0.4
+  voxel_size_m: 0.2
   gicp_max_correspondence_m: 1.0
   gicp_iterations: 30
   inlier_distance_m: 0.3

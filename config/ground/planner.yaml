@@ -22,17 +22,18 @@ local_graph:
   collision_radius_m: 0.3
 gain:
   range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
-  phi_min: 0.6
-confidence:                    # eq. 7-8; chosen in docs/planner_tuning.md
-  w_g: 3.0
+  phi_min: 0.35                # frontier: about a third of the frustum unknown (planner_tuning.md)
+confidence:                    # eq. 7-8; calibrated on the simulated worlds, docs/planner_tuning.md
+  w_g: 4.0                     # > 0.8·w_s + 1: T^g = 0 (stairs) stays below unknown T^g on gravel
   w_s: 3.0
   w_v: 0.5
-  c_crit: 0.97
+  c_crit: 0.975                # σ(3.66): between stairs (≤ 3.5) and unknown-T^g gravel (≥ 3.8)
   lambda: 1.0
   unknown_traversability: 0.5  # unknown terrain is neither safe (1) nor fatal (0)
 deployment:
   go_threshold: 0.9
-  phi_deploy: 0.8
+  phi_deploy: 0.55             # frontier gain beyond a barrier worth a deployment
+  w_confidence: 4.0            # Π_C saturates near 1: a 0.01 difference outweighs 0.08 of Φ
   hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives

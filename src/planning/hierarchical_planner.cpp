@@ -38,6 +38,7 @@ void HierarchicalPlannerConfig::validate() const {
   check(shortcut_radius_m, GT, 0.0, "shortcut_radius_m");
   check(max_frontier_paths, GT, 0, "max_frontier_paths");
   check(eval_spacing_m, GT, 0.0, "eval_spacing_m");
+  check(max_members_evaluated, GE, 0, "max_members_evaluated");
   if (local_graph.mode != mode) throw ConfigError("mode", "differs from local_graph.mode");
 }
 
@@ -182,6 +183,53 @@ std::optional<NavigationGraph> HierarchicalPlanner::unifiedGraph(const PlanResul
   return buildUnifiedGraph(result.paths[result.decision.path_index], global_, header);
 }
 
+EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>& path,
+                                                  const IndexedGraph& pathways, double length_m,
+                                                  const TerrainMap* terrain,
+                                                  const VolumetricMap& volume,
+                                                  const CandidateBuild& out) {
+  IndexedGraph& candidate = *out.graph;
+  EvaluatedPath ep;
+  std::vector<std::size_t> c_index;
+  auto append = [&](std::size_t c) {
+    const GraphNode& node = candidate.nodes[c];
+    if (!c_index.empty()) {
+      const std::size_t a = c_index.back();
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
+      if (out.edges->insert(key).second) candidate.addEdge(a, c);
+    }
+    c_index.push_back(c);
+    ep.node_ids.push_back(node.id);
+    ep.positions.push_back(node.position);
+    ep.node_gain.push_back(node.volumetric_gain);
+    ep.is_frontier.push_back(node.is_frontier);
+  };
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const GraphNode& pw_node = pathways.nodes[path[k]];
+    if (k > 0) {
+      // Long (refined) edges get intermediate nodes so that no stretch of terrain between two
+      // footprints goes unevaluated (paper eq. 7 is evaluated per node).
+      const Vec3d a = pathways.nodes[path[k - 1]].position, b = pw_node.position;
+      const int pieces = static_cast<int>(std::ceil((b - a).norm() / config_.eval_spacing_m));
+      for (int i = 1; i < pieces; ++i) {
+        GraphNode mid;
+        mid.id = NodeId(next_node_id_++);
+        mid.position = a + (b - a) * (static_cast<double>(i) / pieces);
+        mid.yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
+        mid.volumetric_gain = static_cast<float>(gains_.gain(mid.position, mid.yaw, volume));
+        append(candidate.addNode(mid));
+      }
+    }
+    auto it = out.to_c->find(path[k]);
+    if (it == out.to_c->end()) it = out.to_c->emplace(path[k], candidate.addNode(pw_node)).first;
+    append(it->second);
+  }
+  ep.length_m = length_m;
+  evaluatePath(&ep, terrain, volume, &candidate, c_index);
+  return ep;
+}
+
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
                                      const VolumetricMap& volume) {
   const ScopedTimer total(nullptr);
@@ -241,46 +289,29 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   std::unordered_map<std::size_t, std::size_t> to_c;  // G_PW index → G_C index
   std::unordered_set<std::uint64_t> c_edges;
   for (const auto& cluster : clusters) {
-    const auto& path = pw_paths[cluster.representative];
-    EvaluatedPath ep;
-    std::vector<std::size_t> c_index;
-    auto append = [&](std::size_t c) {
-      const GraphNode& node = r.candidate.nodes[c];
-      if (!c_index.empty()) {
-        const std::size_t a = c_index.back();
-        const std::uint64_t key =
-            (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
-        if (c_edges.insert(key).second) r.candidate.addEdge(a, c);
-      }
-      c_index.push_back(c);
-      ep.node_ids.push_back(node.id);
-      ep.positions.push_back(node.position);
-      ep.node_gain.push_back(node.volumetric_gain);
-      ep.is_frontier.push_back(node.is_frontier);
-    };
-    for (std::size_t k = 0; k < path.size(); ++k) {
-      const GraphNode& pw_node = r.pathways.nodes[path[k]];
-      if (k > 0) {
-        // Long (refined) edges get intermediate nodes so that no stretch of terrain between two
-        // footprints goes unevaluated (paper eq. 7 is evaluated per node).
-        const Vec3d a = r.pathways.nodes[path[k - 1]].position, b = pw_node.position;
-        const int pieces = static_cast<int>(std::ceil((b - a).norm() / config_.eval_spacing_m));
-        for (int i = 1; i < pieces; ++i) {
-          GraphNode mid;
-          mid.id = NodeId(next_node_id_++);
-          mid.position = a + (b - a) * (static_cast<double>(i) / pieces);
-          mid.yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
-          mid.volumetric_gain = static_cast<float>(gains_.gain(mid.position, mid.yaw, volume));
-          append(r.candidate.addNode(mid));
+    // The best-scoring path represents its cluster unless it is penalized and a lower-scoring
+    // member (same route, DTW) is not: members are tried on a scratch graph, best score first.
+    std::size_t chosen = cluster.representative;
+    const std::size_t tries =
+        std::min(cluster.members.size(), static_cast<std::size_t>(config_.max_members_evaluated));
+    if (config_.mode == PlannerMode::kGround && tries > 1) {
+      for (std::size_t m = 0; m < tries; ++m) {
+        const std::size_t k = cluster.members[m];
+        IndexedGraph scratch;
+        std::unordered_map<std::size_t, std::size_t> scratch_to_c;
+        std::unordered_set<std::uint64_t> scratch_edges;
+        const EvaluatedPath trial =
+            buildCandidate(pw_paths[k], r.pathways, pw_tree.distance[pw_paths[k].back()], terrain,
+                           volume, CandidateBuild{&scratch, &scratch_to_c, &scratch_edges});
+        if (!trial.confidence.penalized) {
+          chosen = k;
+          break;
         }
       }
-      auto it = to_c.find(path[k]);
-      if (it == to_c.end()) it = to_c.emplace(path[k], r.candidate.addNode(pw_node)).first;
-      append(it->second);
     }
-    ep.length_m = pw_tree.distance[path.back()];
-    evaluatePath(&ep, terrain, volume, &r.candidate, c_index);
-    r.paths.push_back(std::move(ep));
+    const auto& path = pw_paths[chosen];
+    r.paths.push_back(buildCandidate(path, r.pathways, pw_tree.distance[path.back()], terrain,
+                                     volume, CandidateBuild{&r.candidate, &to_c, &c_edges}));
   }
   r.timing.confidence_s = secondsSince(confidence_timer);
 

@@ -3,10 +3,11 @@
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/handoff/graph_transform.h"
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/handoff_log.h"
 #include "marsupial_explorer/ros/param_reader.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <marsupial_explorer/DeploymentZone.h>
+#include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/NavigationGraph.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -78,13 +79,6 @@ std::vector<Vec3f> cloudPoints(const sensor_msgs::PointCloud2& cloud, const Tran
   return pts;
 }
 
-diagnostic_msgs::KeyValue kv(const std::string& key, const std::string& value) {
-  diagnostic_msgs::KeyValue k;
-  k.key = key;
-  k.value = value;
-  return k;
-}
-
 }  // namespace
 
 GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private) {
@@ -116,7 +110,7 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
 
   graph_pub_ = nh.advertise<mmsg::NavigationGraph>("unified_graph", 1, true);
   zone_pub_ = nh.advertise<mmsg::DeploymentZone>("deployment_zone", 1, true);
-  log_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("handoff_log", 20);
+  log_pub_ = nh.advertise<mmsg::HandoffLog>("handoff_log", 20);
   scan_sub_ = nh.subscribe("points", 2, &GraphHandoffNode::scanCallback, this);
   colocalize_srv_ = nh.advertiseService("colocalize", &GraphHandoffNode::colocalize, this);
   handoff_srv_ = nh.advertiseService("handoff_graph", &GraphHandoffNode::handoffGraph, this);
@@ -218,7 +212,7 @@ bool GraphHandoffNode::handoffGraph(mmsg::HandoffGraph::Request& req,
   } catch (const std::exception& e) {
     response.message = std::string("refused: malformed request: ") + e.what();
     res = toMsg(response);
-    log(req, response, "refused");
+    log(req, response, mmsg::HandoffLog::REFUSED);
     return true;
   }
   // Not yet transformable is not an answer to remember: the same id may succeed later.
@@ -227,7 +221,7 @@ bool GraphHandoffNode::handoffGraph(mmsg::HandoffGraph::Request& req,
   if (!T_aerial_map) {
     response.message = "refused: " + why;
     res = toMsg(response);
-    log(req, response, "refused");
+    log(req, response, mmsg::HandoffLog::REFUSED);
     return true;
   }
   T_aerial_map_apply_ = *T_aerial_map;
@@ -235,7 +229,9 @@ bool GraphHandoffNode::handoffGraph(mmsg::HandoffGraph::Request& req,
   response = registry_->handle(request);
   const bool repeated = registry_->repeatedCount() != repeated_before;
   res = toMsg(response);
-  log(req, response, repeated ? "repeated" : (response.accepted ? "accepted" : "refused"));
+  log(req, response,
+      repeated ? mmsg::HandoffLog::REPEATED
+               : (response.accepted ? mmsg::HandoffLog::ACCEPTED : mmsg::HandoffLog::REFUSED));
   return true;
 }
 
@@ -254,29 +250,13 @@ std::uint32_t GraphHandoffNode::apply(const HandoffRequest& request) {
 }
 
 void GraphHandoffNode::log(const mmsg::HandoffGraph::Request& req, const HandoffResponse& response,
-                           const std::string& outcome) {
-  diagnostic_msgs::DiagnosticArray array;
-  array.header.stamp = ros::Time::now();
-  array.header.frame_id = config_.aerial_frame;
-  diagnostic_msgs::DiagnosticStatus s;
-  s.name = "graph_handoff";
-  s.hardware_id = std::to_string(req.id);
-  s.level = response.accepted ? diagnostic_msgs::DiagnosticStatus::OK
-                              : diagnostic_msgs::DiagnosticStatus::WARN;
-  s.message = response.message;
-  s.values = {kv("id", std::to_string(req.id)), kv("outcome", outcome),
-              kv("nodes", std::to_string(req.graph.nodes.size())),
-              kv("edges", std::to_string(req.graph.edges.size())),
-              kv("frontiers_accepted", std::to_string(response.frontiers_accepted)),
-              kv("payload_bytes", std::to_string(ros::serialization::serializationLength(req))),
-              // The map stays on the ground robot: its size is in the ground side's log.
-              kv("map_bytes", "unknown on the aerial side"),
-              kv("colocalized", colocalized_ ? "true" : "false"),
-              kv("calls", std::to_string(handoffs_))};
-  array.status.push_back(s);
-  log_pub_.publish(array);
-  ROS_INFO("handoff %lu %s: %s", static_cast<unsigned long>(req.id), outcome.c_str(),
-           response.message.c_str());
+                           std::uint8_t outcome) {
+  // The map stays on the ground robot: its size arrives as a number in the request.
+  log_pub_.publish(makeHandoffLog(req, outcome, response.message, "aerial",
+                                  response.frontiers_accepted, 0, req.map_bytes));
+  ROS_INFO("handoff %lu %s (call %zu, %s): %s", static_cast<unsigned long>(req.id),
+           handoffOutcomeName(outcome), handoffs_,
+           colocalized_ ? "co-localized" : "prior transform", response.message.c_str());
 }
 
 }  // namespace me

@@ -291,7 +291,11 @@ void GraphPlannerNode::maybeHandoff(const PlanResult& r, const ros::Time& stamp)
   const auto unified = planner_->unifiedGraph(r, Header{config_.map_frame, stamp.toNSec()});
   if (!unified) return;
   HandoffRequest request{HandoffId(next_handoff_id_), *unified, *r.deployment};
-  if (handoff_->submit(request)) {
+  // The core's zone carries no header; the aerial side validates its frame (map_frame).
+  request.deployment.header = unified->header;
+  // The full map's size next to the graph's: "graph, not map" (issue 8), from the mirror.
+  const std::uint64_t map_bytes = mirror_->layer().voxelCount() * sizeof(TsdfVoxel);
+  if (handoff_->submit(request, map_bytes)) {
     ROS_INFO("deployment zone %lu: handing off %zu nodes as handoff %lu", r.deployment->id.value(),
              unified->nodes.size(), next_handoff_id_);
     ++next_handoff_id_;

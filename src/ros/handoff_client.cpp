@@ -2,8 +2,9 @@
 
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/handoff_log.h"
 
-#include <marsupial_explorer/HandoffGraph.h>
+#include <marsupial_explorer/HandoffLog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -36,6 +37,7 @@ const char* handoffStateName(HandoffClient::State s) {
 HandoffClient::HandoffClient(ros::NodeHandle& nh, const Config& config)
     : config_((config.validate(), config)),
       client_(nh.serviceClient<::marsupial_explorer::HandoffGraph>(config.service)),
+      log_pub_(nh.advertise<::marsupial_explorer::HandoffLog>("handoff_log", 20)),
       worker_([this] { run(); }) {}
 
 HandoffClient::~HandoffClient() {
@@ -47,11 +49,12 @@ HandoffClient::~HandoffClient() {
   worker_.join();
 }
 
-bool HandoffClient::submit(const HandoffRequest& request) {
+bool HandoffClient::submit(const HandoffRequest& request, std::uint64_t map_bytes) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_ || outcome_.state == State::kSending) return false;
     pending_ = request;
+    pending_map_bytes_ = map_bytes;
     outcome_ = Outcome{State::kSending, request.id, 0, "", 0};
   }
   wake_.notify_all();
@@ -70,6 +73,7 @@ void HandoffClient::run() {
     if (stop_) break;
     ::marsupial_explorer::HandoffGraph srv;
     srv.request = toMsg(*pending_);
+    srv.request.map_bytes = pending_map_bytes_;
     const HandoffId id = pending_->id;
     pending_.reset();
     double backoff_s = config_.initial_backoff_s;
@@ -88,6 +92,8 @@ void HandoffClient::run() {
         } else {
           ROS_WARN("handoff %lu refused: %s", id.value(), srv.response.message.c_str());
         }
+        publishLog(srv.request, srv.response.accepted ? ::marsupial_explorer::HandoffLog::ACCEPTED
+                                                      : ::marsupial_explorer::HandoffLog::REFUSED);
         break;
       }
       if (attempt == config_.max_attempts) {
@@ -95,6 +101,7 @@ void HandoffClient::run() {
         outcome_.message = "service '" + client_.getService() + "' unreachable after " +
                            std::to_string(attempt) + " attempts";
         ROS_ERROR("handoff %lu: %s", id.value(), outcome_.message.c_str());
+        publishLog(srv.request, ::marsupial_explorer::HandoffLog::GAVE_UP);
         break;
       }
       ROS_WARN_THROTTLE(5.0, "handoff %lu: service '%s' unreachable, retrying in %.1f s",
@@ -103,6 +110,14 @@ void HandoffClient::run() {
       backoff_s = std::min(2.0 * backoff_s, config_.max_backoff_s);
     }
   }
+}
+
+// Called with mutex_ held (outcome_ is read); publishing does not block on the network.
+void HandoffClient::publishLog(const ::marsupial_explorer::HandoffGraph::Request& req,
+                               std::uint8_t outcome) {
+  log_pub_.publish(makeHandoffLog(req, outcome, outcome_.message, "ground",
+                                  outcome_.frontiers_accepted,
+                                  static_cast<std::uint32_t>(outcome_.attempts), req.map_bytes));
 }
 
 }  // namespace me

@@ -2,10 +2,10 @@
 // must be co-localized first (a real Luminar scan as both robots' scans, a known transform apart).
 #include "luminar_scans.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <marsupial_explorer/Colocalize.h>
 #include <marsupial_explorer/HandoffGraph.h>
+#include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/NavigationGraph.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -43,6 +43,7 @@ mmsg::HandoffGraph::Request validRequest(std::uint64_t id) {
   r.deployment.pose.position.x = 2.0;
   r.deployment.pose.orientation.w = 1.0;
   r.deployment.frontier_ids = {103, 104};
+  r.map_bytes = 4'000'000;  // what the ground side says its TSDF holds
   return r;
 }
 
@@ -53,19 +54,12 @@ struct Listener {
     graph_sub = nh.subscribe<mmsg::NavigationGraph>(
         "unified_graph", 10,
         [this](const mmsg::NavigationGraph::ConstPtr& m) { graphs.push_back(*m); });
-    log_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-        "handoff_log", 20,
-        [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) { logs.push_back(*m); });
-  }
-  std::string logValue(std::size_t i, const std::string& key) const {
-    for (const auto& kv : logs.at(i).status.at(0).values) {
-      if (kv.key == key) return kv.value;
-    }
-    return "";
+    log_sub = nh.subscribe<mmsg::HandoffLog>(
+        "handoff_log", 20, [this](const mmsg::HandoffLog::ConstPtr& m) { logs.push_back(*m); });
   }
   ros::Subscriber graph_sub, log_sub;
   std::vector<mmsg::NavigationGraph> graphs;
-  std::vector<diagnostic_msgs::DiagnosticArray> logs;
+  std::vector<mmsg::HandoffLog> logs;
 };
 
 template <typename Pred>
@@ -103,16 +97,28 @@ TEST(GraphHandoffNode, AcceptsTransformsRefusesAndAppliesOnce) {
   EXPECT_NEAR(g.nodes[4].position.z, 0.6, 1e-9);
   EXPECT_NEAR(g.nodes[0].yaw, -M_PI / 2, 1e-9);
   EXPECT_EQ(g.edges.size(), 4u);
-  EXPECT_EQ(l.logValue(0, "outcome"), "accepted");
-  EXPECT_EQ(l.logValue(0, "nodes"), "5");
-  EXPECT_GT(std::stoi(l.logValue(0, "payload_bytes")), 100);
+  const mmsg::HandoffLog rec = l.logs[0];
+  EXPECT_EQ(rec.outcome, mmsg::HandoffLog::ACCEPTED);
+  EXPECT_EQ(rec.side, "aerial");
+  EXPECT_EQ(rec.id, 7u);
+  EXPECT_EQ(rec.node_count, 5u);
+  EXPECT_EQ(rec.edge_count, 4u);
+  EXPECT_EQ(rec.frontier_count, 2u);
+  EXPECT_EQ(rec.frontiers_accepted, 2u);
+  EXPECT_EQ(rec.header.frame_id, "map");
+  // The payload is the serialized request: 5 nodes of 57 B, 4 edges of 20 B, headers and zone.
+  EXPECT_EQ(rec.payload_bytes, ros::serialization::serializationLength(validRequest(7)));
+  EXPECT_GT(rec.payload_bytes, 5u * 57u + 4u * 20u);
+  EXPECT_EQ(rec.map_bytes, 4'000'000u);
+  EXPECT_NEAR(rec.payload_to_map_ratio, static_cast<double>(rec.payload_bytes) / 4e6, 1e-12);
 
   // The same id again: the first answer, not applied again.
   const auto again = call("/aerial/handoff_graph", validRequest(7));
   EXPECT_TRUE(again.accepted);
   EXPECT_EQ(again.message, ok.message);
   ASSERT_TRUE(spinUntil([&] { return l.logs.size() == 2; }));
-  EXPECT_EQ(l.logValue(1, "outcome"), "repeated");
+  EXPECT_EQ(l.logs[1].outcome, mmsg::HandoffLog::REPEATED);
+  EXPECT_EQ(l.logs[1].frontiers_accepted, 2u);
 
   // Malformed graphs: refused with the reason, nothing published.
   auto dup = validRequest(8);
@@ -134,7 +140,11 @@ TEST(GraphHandoffNode, AcceptsTransformsRefusesAndAppliesOnce) {
     EXPECT_NE(r.message.find(reason), std::string::npos) << r.message;
   }
   ASSERT_TRUE(spinUntil([&] { return l.logs.size() == 5; }));
-  EXPECT_EQ(l.logValue(2, "outcome"), "refused");
+  for (std::size_t i = 2; i < 5; ++i) {
+    EXPECT_EQ(l.logs[i].outcome, mmsg::HandoffLog::REFUSED);
+    EXPECT_NE(l.logs[i].reason.find(bad[i - 2].second), std::string::npos) << l.logs[i].reason;
+    EXPECT_EQ(l.logs[i].frontiers_accepted, 0u);
+  }
   ros::WallDuration(0.5).sleep();
   ros::spinOnce();
   EXPECT_EQ(l.graphs.size(), 1u);  // no effect of the refused ones

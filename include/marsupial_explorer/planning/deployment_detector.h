@@ -26,9 +26,9 @@ struct EvaluatedPath {
 
 struct DeploymentDetectorConfig {
   double go_threshold = 0.9;  //!< a path with Π_C >= this (and not penalized) may be followed
-  double phi_deploy = 0.8;    //!< frontier gain beyond a barrier that makes deployment worth it
+  double phi_deploy = 0.55;   //!< frontier gain beyond a barrier that makes deployment worth it
   //! utility of a confident path = w_confidence·Π_C + w_gain·max frontier Φ − w_length·length_m
-  double w_confidence = 1.0;
+  double w_confidence = 4.0;
   double w_gain = 0.5;
   double w_length = 0.02;     //!< [1/m]
   int hysteresis_cycles = 3;  //!< consecutive cycles a changed decision needs before it holds

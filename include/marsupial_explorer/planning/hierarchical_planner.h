@@ -14,6 +14,8 @@
 
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace me {
@@ -33,6 +35,10 @@ struct HierarchicalPlannerConfig {
   //! candidate paths get intermediate nodes so consecutive footprints are at most this far apart
   //! [m] (default: half the footprint length, so the footprints overlap)
   double eval_spacing_m = 0.5;
+  //! a cluster whose best-scoring path is penalized (eq. 8) is represented by its best-scoring
+  //! member that is not, if one of its first this many members is (0: the best-scoring path
+  //! always represents its cluster). The robot can take that route to the same place.
+  int max_members_evaluated = 8;
   void validate() const;  //!< also makes the sub-configs' modes agree with `mode`
 };
 
@@ -83,6 +89,16 @@ class HierarchicalPlanner {
   void updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume, PlanResult* r);
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
+  /// The G_PW path `path` (root first) as a candidate path in `candidate` (shared G_PW nodes
+  /// mapped through *to_c, intermediate nodes every eval_spacing_m), evaluated (eqs. 7–8).
+  struct CandidateBuild {
+    IndexedGraph* graph;
+    std::unordered_map<std::size_t, std::size_t>* to_c;  //!< G_PW index → candidate index
+    std::unordered_set<std::uint64_t>* edges;
+  };
+  EvaluatedPath buildCandidate(const std::vector<std::size_t>& path, const IndexedGraph& pathways,
+                               double length_m, const TerrainMap* terrain,
+                               const VolumetricMap& volume, const CandidateBuild& out);
 
   HierarchicalPlannerConfig config_;
   LocalGraphBuilder local_builder_;

@@ -10,7 +10,7 @@ struct VolumetricGainConfig {
   double w_unknown = 1.0;   //!< w_u: weight of unknown voxels, >= 0
   double w_free = 0.1;      //!< w_f: weight of free voxels, >= 0 (w_u + w_f > 0)
   double w_occupied = 1.0;  //!< w_o: weight of occupied voxels, > 0
-  double phi_min = 0.6;     //!< Φ > phi_min marks a frontier node
+  double phi_min = 0.35;    //!< Φ > phi_min marks a frontier node (docs/planner_tuning.md)
   void validate() const;
 };
 

@@ -4,7 +4,7 @@
 // (HandoffGraph.srv: validated whole, idempotent by handoff id, transformed into aerial_frame).
 // Publishes the accepted graph on `unified_graph` and the deployment zone on `deployment_zone`
 // (both latched, for the aerial planner) and one record per handoff call on `handoff_log`
-// (diagnostic_msgs/DiagnosticArray). Callbacks run on the single ROS spinner thread.
+// (marsupial_explorer/HandoffLog). Callbacks run on the single ROS spinner thread.
 #pragma once
 
 #include "marsupial_explorer/handoff/handoff_registry.h"
@@ -52,7 +52,7 @@ class GraphHandoffNode {
   std::uint32_t apply(const HandoffRequest& request);
   std::optional<Transform> aerialFromMap(std::string* why) const;
   void log(const ::marsupial_explorer::HandoffGraph::Request& req, const HandoffResponse& response,
-           const std::string& outcome);
+           std::uint8_t outcome);
 
   Config config_;
   std::unique_ptr<ScanColocalizer> colocalizer_;

@@ -1,0 +1,22 @@
+# graph_planner_node on the aerial robot (mode aerial, paper §IV-B): it explores beyond the
+# barrier in its own frame from the unified graph graph_handoff_node publishes. Values are the
+# core defaults unless said; docs/graph_planner_node.md lists every parameter.
+mode: aerial
+map_frame: aerial/odom         # the frame graph_handoff_node publishes unified_graph in
+base_frame: aerial/base_link
+plan_rate_hz: 2.0              # as the ground planner: the drone computer is as small
+transform_tolerance_s: 0.5     # LiDAR odometry at 10 Hz: five missed updates is stale
+waypoint_lookahead_m: 2.0
+handoff_enabled: false         # the aerial robot receives handoffs, it does not send them
+footprint_length_m: 0.5        # RobotModel::aerial(): 0.5 m diameter
+footprint_width_m: 0.5
+local_graph:
+  half_extent_xy_m: 10.0       # the same 20 m box as the ground robot
+  max_nodes: 600
+  collision_radius_m: 0.4      # half the diameter + 15 cm of margin for control error
+gain:
+  range_m: 10.0                # the same OS1 as the Husky
+  phi_min: 0.6
+tsdf:
+  voxel_size_m: 0.1            # must match trav_tsdf_node (config/aerial/tsdf.yaml)
+  voxels_per_side: 8
