@@ -58,7 +58,7 @@ endif()
 # The mission over two namespaces (ground.launch + aerial.launch on a stairs_gallery bag, deployment
 # -> handoff -> aerial frontiers beyond the barrier, 53 s). Off by default until the planner's
 # stairs_gallery calibration lands (docs/graph_handoff_node.md); -DME_MISSION_HANDOFF_TEST=ON.
-option(ME_MISSION_HANDOFF_TEST "register the mission_handoff rostest" OFF)
+option(ME_MISSION_HANDOFF_TEST "register the mission_handoff rostest" ON)
 if(CATKIN_ENABLE_TESTING AND ME_MISSION_HANDOFF_TEST AND TARGET me_sim_ros
    AND TARGET graph_planner_node)
   add_rostest_gtest(test_mission_handoff_ros test/rostest/mission_handoff.test

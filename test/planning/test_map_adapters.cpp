@@ -164,6 +164,60 @@ TEST(TsdfVolumetricMap, RevisionChangesOnlyNearChangedBlocks) {
   EXPECT_NE(map.revision(near, 3.0), near1);
 }
 
+// The memo is exact: over a random sequence of map changes (voxels turning occupied, free or
+// unknown, new blocks) a memoising map answers every frustum and collision query exactly like a
+// map that walks the voxels each time — including queries repeated from before a change.
+TEST(TsdfVolumetricMap, MemoisedAnswersEqualFreshOnesAfterAnyChanges) {
+  Layer layer = makeFloorLayer();
+  TsdfVolumetricMap::Config memo_config, plain_config;
+  memo_config.memoize = true;
+  plain_config.memoize = false;
+  TsdfVolumetricMap memo(layer, memo_config);
+  const TsdfVolumetricMap plain(layer, plain_config);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(-3.5, 3.5), z(0.3, 1.8), yaw(-M_PI, M_PI);
+  std::vector<Transform> poses;
+  std::vector<std::pair<Vec3d, Vec3d>> segments;
+  for (int i = 0; i < 12; ++i) {
+    poses.push_back(makeTransformXyzYaw(xy(rng), xy(rng), z(rng), yaw(rng)));
+    segments.emplace_back(Vec3d(xy(rng), xy(rng), z(rng)), Vec3d(xy(rng), xy(rng), z(rng)));
+  }
+  std::uniform_int_distribution<int> gxy(-40, 39), gz(-2, 22), kind(0, 2);
+  std::size_t compared = 0, changed_states = 0;
+  for (int round = 0; round < 8; ++round) {
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      ASSERT_EQ(memo.frustumCounts(poses[i]), plain.frustumCounts(poses[i])) << "round " << round;
+      const auto& [a, b] = segments[i];
+      ASSERT_EQ(memo.isSegmentFree(a, b, 0.3), plain.isSegmentFree(a, b, 0.3)) << "round " << round;
+      ASSERT_EQ(memo.isFree(a, 0.3), plain.isFree(a, 0.3)) << "round " << round;
+      compared += 3;
+    }
+    // Change a cluster of voxels: a wall appears, a region is carved free, or is forgotten.
+    std::vector<Vec3i> blocks;
+    const Vec3i c(gxy(rng), gxy(rng), gz(rng));
+    const int k = kind(rng);
+    for (int dx = -3; dx <= 3; ++dx) {
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dz = -3; dz <= 3; ++dz) {
+          const Vec3i g = c + Vec3i(dx, dy, dz);
+          layer.allocateBlock(layer.blockOfVoxel(g));
+          TsdfVoxel* v = layer.voxel(g);
+          v->distance = k == 0 ? 0.0f : 0.3f;
+          v->weight = k == 2 ? 0.0f : 5.0f;
+          blocks.push_back(layer.blockOfVoxel(g));
+          ++changed_states;
+        }
+      }
+    }
+    memo.markChanged(blocks);
+  }
+  EXPECT_GT(compared, 250u);
+  EXPECT_GT(changed_states, 0u);
+  const auto stats = memo.memoStats();
+  EXPECT_GT(stats.frustum_hits, 0u);  // the memo was exercised, not bypassed
+  EXPECT_GT(stats.frusta_invalidated + stats.collisions_invalidated, 0u);
+}
+
 TEST(TsdfVolumetricMap, SurfaceHeightIsTheTopOfTheFloorUnderFreeSpace) {
   const Layer layer = makeFloorLayer();
   const TsdfVolumetricMap map(layer, TsdfVolumetricMap::Config{});
