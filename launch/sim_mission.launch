@@ -15,6 +15,9 @@
          rviz         false   rviz with rviz/mission.rviz
          record_bag   ""      a bag path: record the mission (poses, commands, graphs, status)
          record_sensors false  also record the LiDAR clouds and camera images (large)
+         ground_tsdf_range_m 12  the ground TSDF's integration range in the mission (the shipped
+                              20 m makes a straight tunnel inside the 20 m local box look fully
+                              explored from the start: docs/mission_sim_node.md)
          report_dir   ""      a directory: run mission_evaluator_node, which writes report.md,
                               metrics.json and PNGs there at duration_s (and then ends the launch)
   -->
@@ -28,6 +31,7 @@
   <arg name="record_bag" default=""/>
   <arg name="record_sensors" default="false"/>
   <arg name="report_dir" default=""/>
+  <arg name="ground_tsdf_range_m" default="12.0"/>
 
   <param name="use_sim_time" value="true"/>
 
@@ -46,6 +50,7 @@
     <arg name="segmenter" value="$(arg segmenter)"/>
     <arg name="labels" value="/ground_truth/class_image"/>
   </include>
+  <param name="/ground/trav_tsdf/max_range_m" value="$(arg ground_tsdf_range_m)"/>
   <include file="$(find marsupial_explorer)/launch/aerial.launch">
     <arg name="use_sim_time" value="true"/>
   </include>

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -109,6 +110,33 @@ IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
   return pw;
 }
 
+std::size_t HierarchicalPlanner::PoseKeyHash::operator()(const PoseKey& k) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (const std::uint64_t v : {k.x, k.y, k.z, k.yaw}) h = (h ^ v) * 0xff51afd7ed558ccdULL;
+  return static_cast<std::size_t>(h ^ (h >> 32));
+}
+
+HierarchicalPlanner::FootprintTrav HierarchicalPlanner::footprintTrav(const PlanarPose& pose,
+                                                                      const TerrainMap& terrain,
+                                                                      const VolumetricMap& volume) {
+  const auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  const PoseKey key{bits(pose.position.x()), bits(pose.position.y()), bits(pose.position.z()),
+                    bits(pose.yaw)};
+  const auto it = footprint_memo_.find(key);
+  if (it != footprint_memo_.end()) return it->second;
+  const FootprintTrav t{
+      terrain.geometricFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
+          .trav_avg,
+      volume.semanticFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
+          .trav_avg};
+  footprint_memo_.emplace(key, t);
+  return t;
+}
+
 void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* terrain,
                                        const VolumetricMap& volume, IndexedGraph* candidate,
                                        const std::vector<std::size_t>& candidate_index) {
@@ -125,13 +153,9 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
     node.yaw = std::atan2(d.y(), d.x());
     double c;
     if (config_.mode == PlannerMode::kGround) {
-      const PlanarPose pose{node.position, node.yaw};
-      node.trav_geometric =
-          terrain->geometricFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
-              .trav_avg;
-      node.trav_semantic =
-          volume.semanticFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
-              .trav_avg;
+      const FootprintTrav t = footprintTrav(PlanarPose{node.position, node.yaw}, *terrain, volume);
+      node.trav_geometric = t.geometric;
+      node.trav_semantic = t.semantic;
       c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
     } else {
       c = confidence_.nodeConfidence(1.0, 1.0, node.volumetric_gain);  // flight ignores terrain
@@ -233,6 +257,7 @@ EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
                                      const VolumetricMap& volume) {
   const ScopedTimer total(nullptr);
+  footprint_memo_.clear();  // the maps may have changed since the last cycle
   PlanResult r;
   ScopedTimer stage(nullptr);
   r.local = local_builder_.build(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr,

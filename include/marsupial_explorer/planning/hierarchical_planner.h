@@ -100,7 +100,27 @@ class HierarchicalPlanner {
                                double length_m, const TerrainMap* terrain,
                                const VolumetricMap& volume, const CandidateBuild& out);
 
+  /// T^g_avg and T^s_avg of one footprint pose. The maps do not change during a cycle, and paths
+  /// to different frontiers share nodes and headings, so plan() memoises them per exact pose
+  /// (cleared at the start of every cycle: an answer is always the maps' current one).
+  struct FootprintTrav {
+    double geometric;
+    double semantic;
+  };
+  struct PoseKey {
+    std::uint64_t x, y, z, yaw;  //!< the doubles' bits
+    bool operator==(const PoseKey& o) const {
+      return x == o.x && y == o.y && z == o.z && yaw == o.yaw;
+    }
+  };
+  struct PoseKeyHash {
+    std::size_t operator()(const PoseKey& k) const;
+  };
+  FootprintTrav footprintTrav(const PlanarPose& pose, const TerrainMap& terrain,
+                              const VolumetricMap& volume);
+
   HierarchicalPlannerConfig config_;
+  std::unordered_map<PoseKey, FootprintTrav, PoseKeyHash> footprint_memo_;
   LocalGraphBuilder local_builder_;
   GainEvaluator gains_;
   ConfidenceEvaluator confidence_;
