@@ -8,7 +8,8 @@ add_library(me_tsdf
   src/tsdf/ray_integrator.cpp
   src/tsdf/tsdf_integrator.cpp
   src/tsdf/tsdf_mesh.cpp
-  src/tsdf/tsdf_mirror.cpp)
+  src/tsdf/tsdf_mirror.cpp
+  src/tsdf/unknown_clearing.cpp)
 target_link_libraries(me_tsdf PUBLIC me_common ${OCTOMAP_LIBRARIES})
 # sqrt without errno lets the projective integrator's projection loop vectorise.
 target_compile_options(me_tsdf PRIVATE -fno-math-errno)
@@ -21,6 +22,7 @@ me_add_gtest(test_tsdf
   test/tsdf/test_tsdf_core.cpp
   test/tsdf/test_tsdf_io.cpp
   test/tsdf/test_tsdf_world.cpp
+  test/tsdf/test_unknown_clearing.cpp
   LIBS me_tsdf)
 
 me_add_benchmark(bench_tsdf bench/bench_tsdf.cpp LIBS me_tsdf)

@@ -6,6 +6,7 @@ base_frame: base_link
 plan_rate_hz: 2.0              # peers plan at 4 Hz; 2 Hz leaves the 2-core Husky PC headroom
 transform_tolerance_s: 0.5     # LiDAR odometry publishes at 10 Hz: five missed updates is stale
 max_grid_age_s: 5.0            # the elevation node publishes at 2 Hz
+body_above_base_m: 0.6         # base_link on the floor; the root is the body centre (= local_graph node_height_m)
 waypoint_lookahead_m: 2.0      # about two Husky lengths: smooth for a pure-pursuit follower
 handoff_enabled: true
 handoff:

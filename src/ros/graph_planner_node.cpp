@@ -26,6 +26,7 @@ void GraphPlannerNode::Config::validate() const {
   check(plan_rate_hz, GT, 0.0, "plan_rate_hz");
   check(transform_tolerance_s, GE, 0.0, "transform_tolerance_s");
   check(max_grid_age_s, GT, 0.0, "max_grid_age_s");
+  checkInRange(body_above_base_m, -5.0, 5.0, "body_above_base_m");
   check(waypoint_lookahead_m, GT, 0.0, "waypoint_lookahead_m");
   check(diagnostics_rate_hz, GT, 0.0, "diagnostics_rate_hz");
 }
@@ -38,6 +39,7 @@ GraphPlannerNode::GraphPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       .optional("plan_rate_hz", &config_.plan_rate_hz)
       .optional("transform_tolerance_s", &config_.transform_tolerance_s)
       .optional("max_grid_age_s", &config_.max_grid_age_s)
+      .optional("body_above_base_m", &config_.body_above_base_m)
       .optional("waypoint_lookahead_m", &config_.waypoint_lookahead_m)
       .optional("handoff_enabled", &config_.handoff_enabled)
       .optional("diagnostics_rate_hz", &config_.diagnostics_rate_hz);
@@ -158,7 +160,7 @@ std::optional<PlanarPose> GraphPlannerNode::robotPose(const ros::Time& now) {
   }
   const Eigen::Isometry3d T = tf2::transformToEigen(tf);
   PlanarPose pose;
-  pose.position = T.translation();
+  pose.position = T.translation() + Vec3d(0.0, 0.0, config_.body_above_base_m);
   const Vec3d x_axis = T.linear().col(0);
   pose.yaw = std::atan2(x_axis.y(), x_axis.x());
   if (!pose.position.allFinite() || !std::isfinite(pose.yaw)) return std::nullopt;

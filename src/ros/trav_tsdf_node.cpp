@@ -68,7 +68,11 @@ TravTsdfNode::Config readConfig(ParamReader& p) {
       .optional("max_normal_jump_m", &r.max_normal_jump_m)
       .optional("fill_empty_pixels", &r.fill_empty_pixels)
       .optional("fill_margin_m", &r.fill_margin_m)
-      .optional("min_incidence_cos", &r.min_incidence_cos);
+      .optional("min_incidence_cos", &r.min_incidence_cos)
+      .optional("clear_unknown/radius_m", &c.clear_unknown.radius_m)
+      .optional("clear_unknown/z_min_m", &c.clear_unknown.z_min_m)
+      .optional("clear_unknown/z_max_m", &c.clear_unknown.z_max_m)
+      .optional("base_frame", &c.base_frame);
   c.validate();
   return c;
 }
@@ -124,6 +128,8 @@ void TravTsdfNode::Config::validate() const {
   layer.validate();
   integrator.validate();
   range_image.validate();
+  clear_unknown.validate();
+  if (clear_unknown.enabled()) checkNotEmpty(base_frame, "base_frame (clear_unknown/radius_m > 0)");
 }
 
 TravTsdfNode::TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
@@ -208,6 +214,15 @@ void TravTsdfNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) 
     RangeImage image(RangeImage::fitGeometry(cloud.points, rows, cols), config_.range_image);
     points_ += image.build(cloud.points, cloud.traversability);
     last_stats_ = integrator_->integrate(*T_W_S, image);
+  }
+  if (config_.clear_unknown.enabled()) {
+    // After the scan, so what it saw around the robot stays as seen (unknown_clearing.h).
+    if (const auto T_W_B = lookup(config_.base_frame, msg->header.stamp)) {
+      const float free_distance = config_.integrator.truncation_distance_m;
+      voxels_cleared_ += clearUnknownAroundBase(layer_.get(), T_W_B->translation(),
+                                                config_.clear_unknown,
+                                                config_.integrator.state.min_weight, free_distance);
+    }
   }
   ++integrated_;
   last_stamp_ = msg->header.stamp;
@@ -325,6 +340,7 @@ void TravTsdfNode::publishDiagnostics() {
   add("blocks", layer_->blockCount());
   add("bytes", layer_->memoryBytes());
   add("block_messages", block_msgs_);
+  add("unknown_voxels_cleared", voxels_cleared_);
   array.status.push_back(s);
   diagnostics_pub_.publish(array);
 }

@@ -36,6 +36,10 @@ class GraphPlannerNode {
     std::string base_frame = "base_link";  //!< the robot
     double plan_rate_hz = 2.0;             //!< planning cycles per second, > 0
     double transform_tolerance_s = 0.2;    //!< a robot pose older than this is stale [s], >= 0
+    //! the body centre above the base frame's origin [m]: the planner's root is the body centre
+    //! (node height) where the terrain under the robot is unknown — e.g. in the LiDAR's blind
+    //! ring before the robot has moved — instead of the base frame on the floor
+    double body_above_base_m = 0.0;
     double max_grid_age_s = 5.0;  //!< ground: a traversability grid older than this is stale [s]
     double waypoint_lookahead_m = 2.0;  //!< way_point: this far along the planned path [m], > 0
     bool handoff_enabled = true;        //!< ground: call the aerial robot on a deployment zone

@@ -13,6 +13,7 @@
 #include "marsupial_explorer/tsdf/layer.h"
 #include "marsupial_explorer/tsdf/range_image.h"
 #include "marsupial_explorer/tsdf/tsdf_integrator.h"
+#include "marsupial_explorer/tsdf/unknown_clearing.h"
 
 #include <marsupial_explorer/LoadMap.h>
 #include <marsupial_explorer/SaveMap.h>
@@ -56,6 +57,9 @@ class TravTsdfNode {
     Layer::Config layer;
     TsdfIntegratorConfig integrator;
     RangeImage::Config range_image;
+    //! never-observed voxels around the robot set free after each scan (off when radius 0)
+    UnknownClearingConfig clear_unknown;
+    std::string base_frame;  //!< the robot's base frame, needed when clear_unknown is on
     void validate() const;
   };
 
@@ -92,7 +96,7 @@ class TravTsdfNode {
   ros::Time last_stamp_;
   bool full_map_pending_ = false;  //!< the next tsdf_blocks replaces the receivers' maps
   bool occupied_changed_ = false, mesh_changed_ = false;
-  std::size_t clouds_ = 0, integrated_ = 0, points_ = 0, block_msgs_ = 0;
+  std::size_t clouds_ = 0, integrated_ = 0, points_ = 0, block_msgs_ = 0, voxels_cleared_ = 0;
   TsdfIntegrationStats last_stats_;
   TimingStats integrate_time_;
   static constexpr double kErrorPeriodS = 5.0;  //!< one error line per cause per period
