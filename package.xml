@@ -34,6 +34,7 @@
   <depend>image_transport</depend>
   <depend>message_filters</depend>
   <depend>topic_tools</depend>
+  <exec_depend>rviz</exec_depend>
 
   <depend>eigen</depend>
   <depend>boost</depend>

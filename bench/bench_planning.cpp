@@ -254,7 +254,8 @@ void BM_MemoMatchesPlain(benchmark::State& state) {
                a.candidate.nodes[i].confidence == b.candidate.nodes[i].confidence;
       }
       if (!same) {
-        state.SkipWithError(("memoised and plain map differ in cycle " + std::to_string(k)).c_str());
+        state.SkipWithError(
+            ("memoised and plain map differ in cycle " + std::to_string(k)).c_str());
         return;
       }
       compared += a.local.nodes.size() + a.candidate.nodes.size();

@@ -56,11 +56,8 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # The mission over two namespaces (ground.launch + aerial.launch on a stairs_gallery bag, deployment
-# -> handoff -> aerial frontiers beyond the barrier, 53 s). Off by default until the planner's
-# stairs_gallery calibration lands (docs/graph_handoff_node.md); -DME_MISSION_HANDOFF_TEST=ON.
-option(ME_MISSION_HANDOFF_TEST "register the mission_handoff rostest" ON)
-if(CATKIN_ENABLE_TESTING AND ME_MISSION_HANDOFF_TEST AND TARGET me_sim_ros
-   AND TARGET graph_planner_node)
+# -> handoff -> aerial frontiers beyond the barrier, ~55 s).
+if(CATKIN_ENABLE_TESTING AND TARGET me_sim_ros AND TARGET graph_planner_node)
   add_rostest_gtest(test_mission_handoff_ros test/rostest/mission_handoff.test
     test/rostest/test_mission_handoff.cpp)
   target_link_libraries(test_mission_handoff_ros me_sim_ros)
@@ -82,13 +79,7 @@ if(TARGET me_planning_ros)
   endif()
 endif()
 
-# The two robots' launch files (launch/ground.launch, launch/aerial.launch): every node,
-# package and argument resolves.
-if(CATKIN_ENABLE_TESTING)
-  find_package(roslaunch REQUIRED)
-  roslaunch_add_file_check(launch/aerial.launch)
-  roslaunch_add_file_check(launch/ground.launch)
-endif()
+# Every launch file (ground.launch, aerial.launch included) is roslaunch-checked by scripts/check.
 
 install(TARGETS me_handoff me_handoff_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -115,7 +115,8 @@ bool AerialDriver::tryMove(const Vec3d& next) {
 }
 
 void AerialDriver::step(double dt, const Transform& T_W_G) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("AerialDriver: dt must be > 0");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("AerialDriver: dt must be > 0");
   if (state_ == AerialState::kMounted) {
     T_W_A_ = T_W_G * Eigen::Translation3d(config_.mount_xyz_m);
     yaw_ = yawOf(T_W_G);
@@ -144,7 +145,8 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
       state_ = AerialState::kFlying;
       message_ = where("flying", p);
     } else {
-      v_des.z() = std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
+      v_des.z() =
+          std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
     }
   } else if (state_ == AerialState::kFlying && waypoint_) {
     const Vec3d d = *waypoint_ - p;
@@ -166,7 +168,8 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
     }
     // Stop first, then descend.
     if (vel_.head<2>().norm() < 0.05) {
-      v_des.z() = std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
+      v_des.z() =
+          std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
     }
   }
   Vec3d dv = v_des - vel_;

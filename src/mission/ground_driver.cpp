@@ -116,18 +116,19 @@ Vec2d GroundDriver::target() const {
 double GroundDriver::distanceToEnd() const {
   if (path_.empty()) return 0.0;
   double d = (path_[std::min(segment_ + 1, path_.size() - 1)] - xy_).norm();
-  for (std::size_t k = segment_ + 1; k + 1 < path_.size(); ++k) d += (path_[k + 1] - path_[k]).norm();
+  for (std::size_t k = segment_ + 1; k + 1 < path_.size(); ++k)
+    d += (path_[k + 1] - path_[k]).norm();
   return d;
 }
 
 void GroundDriver::step(double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("GroundDriver: dt must be > 0");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("GroundDriver: dt must be > 0");
   double v_des = 0.0, w_des = 0.0;
   if (state_ == DriveState::kDriving) {
     advanceProgress();
     const double to_end = distanceToEnd();
-    if ((path_.back() - xy_).norm() <= config_.goal_tolerance_m &&
-        segment_ + 1 >= path_.size()) {
+    if ((path_.back() - xy_).norm() <= config_.goal_tolerance_m && segment_ + 1 >= path_.size()) {
       state_ = DriveState::kArrived;
     } else {
       const Vec2d d = target() - xy_;
@@ -162,8 +163,9 @@ void GroundDriver::step(double dt) {
         stuck_xy_ = xy_;
         ++stuck_events_;
         char buf[96];
-        std::snprintf(buf, sizeof(buf), "cannot drive from (%.2f, %.2f, %.2f) to (%.2f, %.2f): ",
-                      xy_.x(), xy_.y(), z_, next.x(), next.y());
+        std::snprintf(buf, sizeof(buf),
+                      "cannot drive from (%.2f, %.2f, %.2f) to (%.2f, %.2f): ", xy_.x(), xy_.y(),
+                      z_, next.x(), next.y());
         stuck_reason_ = buf + why;
       }
       v_ = 0.0;  // the terrain stops the robot
@@ -189,10 +191,10 @@ void GroundDriver::updatePose() {
   auto h = [&](const Vec2d& p) { return gt.groundHeight(p.x(), p.y(), z_).value_or(z_); };
   const double pitch = std::atan2(h(xy_ - hl * fwd) - h(xy_ + hl * fwd), 2.0 * hl);
   const double roll = std::atan2(h(xy_ - hw * left) - h(xy_ + hw * left), 2.0 * hw);
-  T_W_B_.linear() = (Eigen::AngleAxisd(yaw_, Vec3d::UnitZ()) *
-                     Eigen::AngleAxisd(pitch, Vec3d::UnitY()) *
-                     Eigen::AngleAxisd(roll, Vec3d::UnitX()))
-                        .toRotationMatrix();
+  T_W_B_.linear() =
+      (Eigen::AngleAxisd(yaw_, Vec3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3d::UnitY()) *
+       Eigen::AngleAxisd(roll, Vec3d::UnitX()))
+          .toRotationMatrix();
   T_W_B_.translation() = Vec3d(xy_.x(), xy_.y(), z_);
 }
 

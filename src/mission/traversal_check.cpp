@@ -44,8 +44,8 @@ TraversalCheck::TraversalCheck(const World& world, const RobotModel& robot, cons
 }
 
 bool TraversalCheck::allowed(double x, double y, double z_ref, std::string* why) const {
-  const bool ok = reach_.stateAt(Vec3d(x, y, z_ref), levelToleranceM()) ==
-                  ReachabilityMap::State::kReachable;
+  const bool ok =
+      reach_.stateAt(Vec3d(x, y, z_ref), levelToleranceM()) == ReachabilityMap::State::kReachable;
   if (!ok && why) *why = explain(x, y, z_ref);
   return ok;
 }
@@ -75,7 +75,8 @@ std::string TraversalCheck::explain(double x, double y, double z_ref) const {
     const std::vector<GroundLevel> levels = world_->groundLevels(p.x(), p.y());
     const GroundLevel* f = nearest(levels, z_ref, disc_tol);
     if (!f) {
-      if (levels.empty()) return fmt("wall or rock under the footprint at (%.2f, %.2f)", p.x(), p.y());
+      if (levels.empty())
+        return fmt("wall or rock under the footprint at (%.2f, %.2f)", p.x(), p.y());
       const GroundLevel* other = nearest(levels, z_ref, 1e9);
       return fmt("drop of %.2f m under the footprint at (%.2f, %.2f) (floor at z = %.2f)",
                  z_ref - other->z_m, p.x(), p.y(), other->z_m);

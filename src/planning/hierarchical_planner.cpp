@@ -219,8 +219,7 @@ EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>
     const GraphNode& node = candidate.nodes[c];
     if (!c_index.empty()) {
       const std::size_t a = c_index.back();
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
       if (out.edges->insert(key).second) candidate.addEdge(a, c);
     }
     c_index.push_back(c);

@@ -152,8 +152,8 @@ bool TsdfVolumetricMap::boxPassable(const Vec3i& g_lo, const Vec3i& g_hi) const 
           for (int y = lo.y(); y <= hi.y(); ++y) {
             const std::size_t bit = 2 * static_cast<std::size_t>(n * y + n * n * z);
             const std::uint64_t row = bits[bit / 64] >> (bit % 64);
-            const bool ok = unknown_ok ? (row & occupied_bits) == 0
-                                       : (row & field_mask) == free_pattern;
+            const bool ok =
+                unknown_ok ? (row & occupied_bits) == 0 : (row & field_mask) == free_pattern;
             if (!ok) return false;
           }
         }
@@ -230,7 +230,8 @@ TsdfVolumetricMap::StateBits TsdfVolumetricMap::stateBits(const Vec3i& index) co
   const TsdfVoxel* v = block->data();
   const float occupied_m = occupiedDistance(), min_weight = config_.queries.state.min_weight;
   for (std::size_t w = 0; w < bits.size(); ++w) {
-    const std::uint64_t word = stateWord(v, 32 * w, std::min(n, 32 * (w + 1)), occupied_m, min_weight);
+    const std::uint64_t word =
+        stateWord(v, 32 * w, std::min(n, 32 * (w + 1)), occupied_m, min_weight);
     bits[w] = word;
     any_known |= word;
   }

@@ -165,13 +165,14 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
 
   const double period = 1.0 / (config_.physics_rate_hz * config_.rate);
   wall_start_ = rtf_window_start_ = next_wall_ = ros::WallTime::now();
-  timer_ = nh.createWallTimer(ros::WallDuration(std::min(period, 0.005)),
-                              &MissionSimNode::tick, this);
-  ROS_INFO("mission sim: world '%s' (%s), seed %lu, rate %.2f, %zu reachable floor cells; "
-           "ground follows %s",
-           info.name.c_str(), file.c_str(), static_cast<unsigned long>(config_.seed), config_.rate,
-           check_->reachability().count(ReachabilityMap::State::kReachable),
-           config_.ground_command.c_str());
+  timer_ =
+      nh.createWallTimer(ros::WallDuration(std::min(period, 0.005)), &MissionSimNode::tick, this);
+  ROS_INFO(
+      "mission sim: world '%s' (%s), seed %lu, rate %.2f, %zu reachable floor cells; "
+      "ground follows %s",
+      info.name.c_str(), file.c_str(), static_cast<unsigned long>(config_.seed), config_.rate,
+      check_->reachability().count(ReachabilityMap::State::kReachable),
+      config_.ground_command.c_str());
 }
 
 void MissionSimNode::tick(const ros::WallTimerEvent&) {
@@ -218,8 +219,7 @@ void MissionSimNode::stepOnce() {
     publishAerialLidar(stamp, a_lidar_index_++);
     next_a_lidar_ = t_ns_ + periodNs(a_rate);
   }
-  const bool changed =
-      ground_->stuck() != last_stuck_ || aerial_->state() != last_aerial_state_;
+  const bool changed = ground_->stuck() != last_stuck_ || aerial_->state() != last_aerial_state_;
   if (ground_->stuck() && !last_stuck_) {
     ROS_WARN("mission sim: the Husky is stuck: %s", ground_->stuckReason().c_str());
   }
@@ -243,11 +243,12 @@ void MissionSimNode::stepOnce() {
   if (t_ns_ >= next_log_) {
     // A one-line summary every 10 simulated seconds, for the console and the launch log.
     const Vec3d g = ground_->pose().translation(), a = aerial_->pose().translation();
-    ROS_INFO("mission sim t=%.0f s (rtf %.2f): ground (%.1f, %.1f, %.1f) %s%s, %.1f m, %zu cmds; "
-             "drone %s (%.1f, %.1f, %.1f), endurance left %.0f s",
-             t_ns_ * 1e-9, rtf_, g.x(), g.y(), g.z(), driveStateName(ground_->state()),
-             ground_->stuck() ? " STUCK" : "", ground_->distanceDrivenM(), ground_commands_,
-             aerialStateName(aerial_->state()), a.x(), a.y(), a.z(), aerial_->enduranceLeftS());
+    ROS_INFO(
+        "mission sim t=%.0f s (rtf %.2f): ground (%.1f, %.1f, %.1f) %s%s, %.1f m, %zu cmds; "
+        "drone %s (%.1f, %.1f, %.1f), endurance left %.0f s",
+        t_ns_ * 1e-9, rtf_, g.x(), g.y(), g.z(), driveStateName(ground_->state()),
+        ground_->stuck() ? " STUCK" : "", ground_->distanceDrivenM(), ground_commands_,
+        aerialStateName(aerial_->state()), a.x(), a.y(), a.z(), aerial_->enduranceLeftS());
     next_log_ += periodNs(0.1);
   }
   ++step_;
@@ -395,7 +396,8 @@ void MissionSimNode::pathCallback(const nav_msgs::Path::ConstPtr& msg) {
   for (const auto& ps : msg->poses) {
     Vec3d p_W;
     const auto& q = ps.pose.position;
-    const std::string& frame = ps.header.frame_id.empty() ? msg->header.frame_id : ps.header.frame_id;
+    const std::string& frame =
+        ps.header.frame_id.empty() ? msg->header.frame_id : ps.header.frame_id;
     if (!toWorld(frame, Vec3d(q.x, q.y, q.z), false, &p_W)) return;
     path.push_back(p_W);
   }

@@ -219,9 +219,9 @@ void TravTsdfNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) 
     // After the scan, so what it saw around the robot stays as seen (unknown_clearing.h).
     if (const auto T_W_B = lookup(config_.base_frame, msg->header.stamp)) {
       const float free_distance = config_.integrator.truncation_distance_m;
-      voxels_cleared_ += clearUnknownAroundBase(layer_.get(), T_W_B->translation(),
-                                                config_.clear_unknown,
-                                                config_.integrator.state.min_weight, free_distance);
+      voxels_cleared_ +=
+          clearUnknownAroundBase(layer_.get(), T_W_B->translation(), config_.clear_unknown,
+                                 config_.integrator.state.min_weight, free_distance);
     }
   }
   ++integrated_;

@@ -217,8 +217,8 @@ std::vector<me::Transform> posesOf(const Options& o, const std::vector<Scan>& sc
 
 /// Integrates every scan, printing one line each; returns the integration times.
 SectionClock integrateAll(const Options& o, const std::vector<Scan>& scans,
-                    const std::vector<me::Transform>& poses, const me::TsdfIntegratorConfig& ic,
-                    me::Layer* layer) {
+                          const std::vector<me::Transform>& poses,
+                          const me::TsdfIntegratorConfig& ic, me::Layer* layer) {
   auto integrator = me::makeTsdfIntegrator(ic, layer);
   me::RangeImage::Config rc;
   rc.max_range_m = static_cast<float>(o.max_range);

@@ -28,7 +28,8 @@ std::size_t clearUnknownAroundBase(Layer* layer, const Vec3d& base_W,
         const Vec3i g(x, y, z);
         const Vec3d c = layer->voxelCenter(g);
         const Vec3d d = c - base_W;
-        if (d.x() * d.x() + d.y() * d.y() > r2 || d.z() < config.z_min_m || d.z() > config.z_max_m) {
+        if (d.x() * d.x() + d.y() * d.y() > r2 || d.z() < config.z_min_m ||
+            d.z() > config.z_max_m) {
           continue;
         }
         const TsdfVoxel* seen = layer->voxel(g);

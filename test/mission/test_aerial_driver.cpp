@@ -47,8 +47,8 @@ TEST(AerialDriver, RidesOnTheGroundRobotUntilLaunched) {
   runUntil(&d, AerialState::kFlying, 20.0, T1);
   ASSERT_EQ(d.state(), AerialState::kFlying);
   EXPECT_NEAR(d.pose().translation().z(), c.flight_height_m, 0.03);
-  EXPECT_NEAR(d.pose().translation().x(), 5.0 + c.mount_xyz_m.x() * std::cos(-0.4) -
-                                              c.mount_xyz_m.y() * std::sin(-0.4), 1e-9);
+  EXPECT_NEAR(d.pose().translation().x(),
+              5.0 + c.mount_xyz_m.x() * std::cos(-0.4) - c.mount_xyz_m.y() * std::sin(-0.4), 1e-9);
   // The ground robot drives away: the drone no longer follows it.
   const Vec3d before = d.pose().translation();
   d.clearWaypoint();
@@ -81,7 +81,7 @@ TEST(AerialDriver, RespectsTheSpeedLimitAndReachesItsWayPoint) {
   EXPECT_LE(max_speed, c.max_speed_mps + 1e-9);
   EXPECT_LE(max_vz, c.max_vertical_mps + 1e-9);
   EXPECT_LE(max_accel, c.max_accel_mps2 + 1e-6);
-  EXPECT_GT(t, 23.0 / c.max_speed_mps);  // 23 m at ≤ 0.8 m/s
+  EXPECT_GT(t, 23.0 / c.max_speed_mps);                       // 23 m at ≤ 0.8 m/s
   EXPECT_NEAR(yawOf(d.pose()), std::atan2(1.0, 23.0), 0.05);  // faces the motion
   EXPECT_EQ(d.refusedSteps(), 0u);
   EXPECT_GE(d.minClearanceM(), c.radius_m + c.clearance_margin_m);
@@ -143,7 +143,8 @@ TEST(AerialDriver, FliesOverTheStairsThatStopTheHusky) {
   AerialDriver d(w, c, T);
   d.launch();
   runUntil(&d, AerialState::kFlying, 20.0, T);
-  for (const Vec3d& wp : {Vec3d(32, 0, 3.0), Vec3d(34, 0, 4.0), Vec3d(40, 0, 4.2), Vec3d(47, 0, 4.2)}) {
+  for (const Vec3d& wp :
+       {Vec3d(32, 0, 3.0), Vec3d(34, 0, 4.0), Vec3d(40, 0, 4.2), Vec3d(47, 0, 4.2)}) {
     d.setWaypoint(wp);
     for (double t = 0; t < 40 && (d.pose().translation() - wp).norm() > c.goal_tolerance_m;
          t += kDt) {

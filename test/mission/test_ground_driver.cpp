@@ -24,8 +24,7 @@ class StairsGallery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     world_ = std::make_unique<World>(loadShipped("stairs_gallery"));
-    check_ = std::make_unique<TraversalCheck>(*world_, RobotModel::husky(),
-                                              world_->info().start_W);
+    check_ = std::make_unique<TraversalCheck>(*world_, RobotModel::husky(), world_->info().start_W);
   }
   static void TearDownTestSuite() {
     check_.reset();
@@ -130,7 +129,7 @@ TEST(GroundDriver, DrivesAClearCorridorWithinItsLimits) {
   EXPECT_EQ(d.state(), DriveState::kArrived);
   EXPECT_LT((d.pose().translation().head<2>() - Vec2d(12, 11)).norm(), c.goal_tolerance_m + 1e-9);
   EXPECT_EQ(d.stuckEvents(), 0u);
-  EXPECT_GT(max_v, 0.75);  // it reaches its cruise speed on the straights...
+  EXPECT_GT(max_v, 0.75);                     // it reaches its cruise speed on the straights...
   EXPECT_LE(max_v, c.max_linear_mps + 1e-9);  // ...and never exceeds it
   EXPECT_LE(max_w, c.max_angular_radps + 1e-9);
   EXPECT_LE(max_dv, c.max_linear_accel_mps2 * kDt + 1e-9);

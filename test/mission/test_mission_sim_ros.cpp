@@ -87,7 +87,8 @@ TEST_F(MissionSim, ClockTfAndLidar) {
   ASSERT_TRUE(waitFor([] { return ros::Time::now().toSec() > 1000.0; }, 20.0));
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
-  ASSERT_TRUE(waitFor([&] { return buffer.canTransform("map", "ground/lidar", ros::Time(0)); }, 20));
+  ASSERT_TRUE(
+      waitFor([&] { return buffer.canTransform("map", "ground/lidar", ros::Time(0)); }, 20));
   const auto T = buffer.lookupTransform("map", "ground/lidar", ros::Time(0));
   EXPECT_NEAR(T.transform.translation.z, 0.70, 0.05);  // LiDAR mast over the floor at z = 0
   EXPECT_TRUE(buffer.canTransform("aerial/odom", "aerial/lidar", ros::Time(0)));

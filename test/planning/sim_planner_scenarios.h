@@ -191,8 +191,8 @@ inline std::string describePlan(const PlanResult& r) {
     }
     double cmin = 1.0;
     for (double c : p.node_confidence) cmin = std::min(cmin, c);
-    s << " [end (" << e.x() << ", " << e.y() << ", " << e.z() << ") len " << p.length_m
-      << " Pi_C " << p.confidence.confidence << " minC " << cmin << " phi " << phi
+    s << " [end (" << e.x() << ", " << e.y() << ", " << e.z() << ") len " << p.length_m << " Pi_C "
+      << p.confidence.confidence << " minC " << cmin << " phi " << phi
       << (p.confidence.penalized ? " penalized" : "") << "]";
   }
   if (r.deployment) {
@@ -282,9 +282,9 @@ inline double wetLength(const Path3d& path, const GroundTruth& gt) {
 namespace me::test {
 
 /// mixed_terrain: the candidate paths include a water route (>= 1 m of its floor undesirable in the
-/// ground truth) and a dry route (none) whose lengths differ by at most 20 %; every such water route
-/// has a dry route of about its length with a higher Π_C, and the path the robot follows is not a
-/// water route.
+/// ground truth) and a dry route (none) whose lengths differ by at most 20 %; every such water
+/// route has a dry route of about its length with a higher Π_C, and the path the robot follows is
+/// not a water route.
 inline bool mixedTerrainPasses(const PlanResult& r, const GroundTruth& gt, std::string* why) {
   std::vector<double> wet(r.paths.size());
   for (std::size_t i = 0; i < r.paths.size(); ++i) wet[i] = wetLength(r.paths[i].positions, gt);

@@ -86,22 +86,36 @@ TEST(PlannerOnSimMaps, DISABLED_SensitivitySweep) {
   };
   const HierarchicalPlannerConfig base;
   const std::vector<Row> rows = {
-      {"phi_deploy", base.deployment.phi_deploy, {-0.1, +0.1},
+      {"phi_deploy",
+       base.deployment.phi_deploy,
+       {-0.1, +0.1},
        [](HierarchicalPlannerConfig* c, double v) { c->deployment.phi_deploy = v; }},
-      {"phi_min", base.gain.gain.phi_min, {-0.05, +0.05},
+      {"phi_min",
+       base.gain.gain.phi_min,
+       {-0.05, +0.05},
        [](HierarchicalPlannerConfig* c, double v) {
          c->gain.gain.phi_min = v;
          c->global_graph.phi_min = v;
        }},
-      {"c_crit", base.confidence.c_crit, {-0.01, +0.01},
+      {"c_crit",
+       base.confidence.c_crit,
+       {-0.01, +0.01},
        [](HierarchicalPlannerConfig* c, double v) { c->confidence.c_crit = v; }},
-      {"w_g", base.confidence.w_g, {-1.0, +1.0},
+      {"w_g",
+       base.confidence.w_g,
+       {-1.0, +1.0},
        [](HierarchicalPlannerConfig* c, double v) { c->confidence.w_g = v; }},
-      {"w_s", base.confidence.w_s, {-1.0, +1.0},
+      {"w_s",
+       base.confidence.w_s,
+       {-1.0, +1.0},
        [](HierarchicalPlannerConfig* c, double v) { c->confidence.w_s = v; }},
-      {"w_v", base.confidence.w_v, {-0.5, +0.5},
+      {"w_v",
+       base.confidence.w_v,
+       {-0.5, +0.5},
        [](HierarchicalPlannerConfig* c, double v) { c->confidence.w_v = v; }},
-      {"lambda", base.confidence.lambda, {-0.5, +1.0},
+      {"lambda",
+       base.confidence.lambda,
+       {-0.5, +1.0},
        [](HierarchicalPlannerConfig* c, double v) { c->confidence.lambda = v; }},
   };
   auto line = [](const std::string& what, const SimPassCounts& n) {

@@ -180,11 +180,12 @@ TEST(TravTsdfStairs, StairVoxelsLowTunnelFloorHigh) {
       }
     }
   }
-  std::printf("[trav_tsdf_stairs] %zu clouds integrated of %zu sent; %zu occupied voxels with T^s; "
-              "stairs: %zu voxels, mean T^s %.3f (<= %.2f); tunnel floor: %zu voxels, mean T^s "
-              "%.3f (>= %.2f)\n",
-              static_cast<std::size_t>(last), clouds, with_ts, stairs.n, stairs.mean(),
-              kMaxStairsMean, floor.n, floor.mean(), kMinFloorMean);
+  std::printf(
+      "[trav_tsdf_stairs] %zu clouds integrated of %zu sent; %zu occupied voxels with T^s; "
+      "stairs: %zu voxels, mean T^s %.3f (<= %.2f); tunnel floor: %zu voxels, mean T^s "
+      "%.3f (>= %.2f)\n",
+      static_cast<std::size_t>(last), clouds, with_ts, stairs.n, stairs.mean(), kMaxStairsMean,
+      floor.n, floor.mean(), kMinFloorMean);
   ASSERT_GE(stairs.n, kMinVoxels) << "the camera saw too little of the stairs";
   ASSERT_GE(floor.n, kMinVoxels) << "the camera saw too little of the tunnel floor";
   EXPECT_LE(stairs.mean(), kMaxStairsMean);

@@ -1,5 +1,6 @@
 // clearUnknownAroundBase against a hand-built layer: exactly the unknown voxels inside the
-// cylinder become free; observed voxels (occupied or free) and everything outside stay as they were.
+// cylinder become free; observed voxels (occupied or free) and everything outside stay as they
+// were.
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/tsdf/layer.h"
 #include "marsupial_explorer/tsdf/unknown_clearing.h"
@@ -45,8 +46,8 @@ TEST(UnknownClearing, FreesOnlyUnknownVoxelsInsideTheCylinder) {
       for (int z = -3; z < 12; ++z) {
         const Vec3i g(x, y, z);
         const Vec3d p = layer.voxelCenter(g) - base;
-        const bool in = std::hypot(p.x(), p.y()) <= c.radius_m && p.z() >= c.z_min_m &&
-                        p.z() <= c.z_max_m;
+        const bool in =
+            std::hypot(p.x(), p.y()) <= c.radius_m && p.z() >= c.z_min_m && p.z() <= c.z_max_m;
         if (g == rock || g == air) {
           EXPECT_EQ(stateOf(layer, g), stateOf(before, g));  // observed: untouched
           EXPECT_EQ(layer.voxel(g)->weight, 3.0f);
@@ -84,8 +85,8 @@ TEST(UnknownClearing, AFirstObservationOutweighsTheClearedValue) {
 
 TEST(UnknownClearing, OffByDefaultAndRefusesBadInput) {
   Layer layer(Layer::Config{0.1, 8});
-  EXPECT_EQ(clearUnknownAroundBase(&layer, Vec3d::Zero(), UnknownClearingConfig{}, kMinWeight, 0.3f),
-            0u);
+  EXPECT_EQ(
+      clearUnknownAroundBase(&layer, Vec3d::Zero(), UnknownClearingConfig{}, kMinWeight, 0.3f), 0u);
   EXPECT_EQ(layer.blockCount(), 0u);
   UnknownClearingConfig c;
   c.radius_m = 1.0;

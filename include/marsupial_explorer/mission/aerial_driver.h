@@ -51,7 +51,9 @@ class AerialDriver {
   const Transform& pose() const { return T_W_A_; }
   const Vec3d& velocity() const { return vel_; }  //!< world frame [m/s]
   AerialState state() const { return state_; }
-  bool airborne() const { return state_ == AerialState::kTakingOff || state_ == AerialState::kFlying; }
+  bool airborne() const {
+    return state_ == AerialState::kTakingOff || state_ == AerialState::kFlying;
+  }
   double flightTimeS() const { return flight_time_s_; }
   double enduranceLeftS() const { return std::max(0.0, config_.endurance_s - flight_time_s_); }
   double distanceFlownM() const { return distance_m_; }
@@ -60,7 +62,7 @@ class AerialDriver {
   double minClearanceM() const { return min_clearance_m_; }
   /// Moves refused because they would come closer than radius + margin to the rock.
   std::size_t refusedSteps() const { return refused_steps_; }
-  bool blocked() const { return blocked_; }  //!< the last attempted move was refused
+  bool blocked() const { return blocked_; }                //!< the last attempted move was refused
   const std::string& message() const { return message_; }  //!< last event, in words
   const AerialDriverConfig& config() const { return config_; }
 

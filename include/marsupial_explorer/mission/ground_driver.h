@@ -14,15 +14,15 @@
 namespace me {
 
 struct GroundDriverConfig {
-  double max_linear_mps = 1.0;           //!< (0, 5]
-  double max_angular_radps = 1.5;        //!< (0, 10]
-  double max_linear_accel_mps2 = 1.0;    //!< > 0
-  double max_angular_accel_radps2 = 3.0; //!< > 0
-  double lookahead_m = 0.8;              //!< pure-pursuit carrot along a path, > 0
-  double goal_tolerance_m = 0.3;         //!< arrived within this distance (xy) [m], > 0
-  double turn_in_place_rad = 0.7;        //!< larger heading errors turn on the spot, (0, pi]
-  double heading_gain = 2.0;             //!< angular speed per rad of heading error [1/s], > 0
-  double max_substep_m = 0.05;           //!< translation checked per sub-step [m], > 0
+  double max_linear_mps = 1.0;            //!< (0, 5]
+  double max_angular_radps = 1.5;         //!< (0, 10]
+  double max_linear_accel_mps2 = 1.0;     //!< > 0
+  double max_angular_accel_radps2 = 3.0;  //!< > 0
+  double lookahead_m = 0.8;               //!< pure-pursuit carrot along a path, > 0
+  double goal_tolerance_m = 0.3;          //!< arrived within this distance (xy) [m], > 0
+  double turn_in_place_rad = 0.7;         //!< larger heading errors turn on the spot, (0, pi]
+  double heading_gain = 2.0;              //!< angular speed per rad of heading error [1/s], > 0
+  double max_substep_m = 0.05;            //!< translation checked per sub-step [m], > 0
   void validate() const;
 };
 

@@ -14,11 +14,11 @@ struct ConfidenceConfig {
   // unknown T^g (0.5, beyond the elevation map) on rough T^s = 0.6 is not (σ(2 + 1.8) = 0.978),
   // nor is known flat water (σ(4 + 0.6) = 0.990); unknown T^g on water is (σ(2 + 0.6 + 0.2) =
   // 0.943). w_g > 0.8·w_s + 1 keeps the first two apart for any Φ <= 1.
-  double w_g = 4.0;      //!< weight of the geometric traversability T^g_avg (eq. 7)
-  double w_s = 3.0;      //!< weight of the semantic traversability T^s_avg (eq. 7)
-  double w_v = 0.5;      //!< weight of the volumetric gain Φ(n) (eq. 7)
-  double c_crit = 0.975; //!< C(n) <= c_crit marks a node critical and penalizes its path (eq. 8)
-  double lambda = 1.0;   //!< penalty exponent: a penalized path's Π_C is scaled by e^-λ (eq. 8)
+  double w_g = 4.0;       //!< weight of the geometric traversability T^g_avg (eq. 7)
+  double w_s = 3.0;       //!< weight of the semantic traversability T^s_avg (eq. 7)
+  double w_v = 0.5;       //!< weight of the volumetric gain Φ(n) (eq. 7)
+  double c_crit = 0.975;  //!< C(n) <= c_crit marks a node critical and penalizes its path (eq. 8)
+  double lambda = 1.0;    //!< penalty exponent: a penalized path's Π_C is scaled by e^-λ (eq. 8)
   //! T value used where T^g_avg or T^s_avg is unknown (NaN): neither safe (1) nor fatal (0).
   double unknown_traversability = 0.5;
   void validate() const;

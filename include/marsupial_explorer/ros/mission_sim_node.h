@@ -1,12 +1,13 @@
 // mission_sim_node (issue 9, docs/mission_sim_node.md): the closed-loop simulation of a mission in
-// a sim World. Simulates the Husky (GroundDriver: follows /ground/planned_path or /ground/way_point,
-// stops where the ground truth says it cannot drive) and the drone (AerialDriver: rides on the
-// Husky until the handoff was accepted — graph_handoff_node publishes /aerial/unified_graph
-// (latched) only then — and then follows /aerial/way_point), and publishes /clock (sim time, paced to a real-time
-// factor `rate`, slower when the CPU cannot keep up), both robots' LiDAR, the Husky's RGB-D,
-// odometry, TF and ground truth with make_bag's topics and frames, and mission_sim/status
-// (DiagnosticArray: ground stuck flag and reason, aerial state, endurance left, real-time factor).
-// Everything runs on the single ROS spinner thread (one wall timer steps the simulation).
+// a sim World. Simulates the Husky (GroundDriver: follows /ground/planned_path or
+// /ground/way_point, stops where the ground truth says it cannot drive) and the drone
+// (AerialDriver: rides on the Husky until the handoff was accepted — graph_handoff_node publishes
+// /aerial/unified_graph (latched) only then — and then follows /aerial/way_point), and publishes
+// /clock (sim time, paced to a real-time factor `rate`, slower when the CPU cannot keep up), both
+// robots' LiDAR, the Husky's RGB-D, odometry, TF and ground truth with make_bag's topics and
+// frames, and mission_sim/status (DiagnosticArray: ground stuck flag and reason, aerial state,
+// endurance left, real-time factor). Everything runs on the single ROS spinner thread (one wall
+// timer steps the simulation).
 #pragma once
 
 #include "marsupial_explorer/mission/aerial_driver.h"
@@ -38,10 +39,10 @@ class MissionSimNode {
     double rate = 1.0;              //!< target real-time factor, (0, 100]
     double physics_rate_hz = 50.0;  //!< drivers, odometry and /tf, (0, 1000]
     double ground_lidar_rate_hz = 10.0;
-    double camera_rate_hz = 2.5;    //!< RGB-D; 15 Hz (make_bag) does not keep up on 2 cores
+    double camera_rate_hz = 2.5;  //!< RGB-D; 15 Hz (make_bag) does not keep up on 2 cores
     double aerial_lidar_rate_hz = 10.0;
-    double aerial_lidar_rate_mounted_hz = 2.0;  //!< while riding on the Husky, 0 = off
-    double status_rate_hz = 1.0;    //!< mission_sim/status per sim second
+    double aerial_lidar_rate_mounted_hz = 2.0;    //!< while riding on the Husky, 0 = off
+    double status_rate_hz = 1.0;                  //!< mission_sim/status per sim second
     std::string ground_command = "planned_path";  //!< planned_path | way_point
     double command_timeout_s = 5.0;  //!< stop when no command for this long (sim) [s], 0 = never
     std::string map_frame = "map";
@@ -84,9 +85,9 @@ class MissionSimNode {
   ros::Subscriber path_sub_, g_wp_sub_, a_wp_sub_, unified_sub_;
   ros::WallTimer timer_;
 
-  std::uint64_t step_ = 0;         //!< physics steps done
-  std::uint64_t t_ns_ = 0;         //!< sim time since the start [ns]
-  std::uint64_t start_ns_ = 0;     //!< /clock at step 0 [ns]
+  std::uint64_t step_ = 0;      //!< physics steps done
+  std::uint64_t t_ns_ = 0;      //!< sim time since the start [ns]
+  std::uint64_t start_ns_ = 0;  //!< /clock at step 0 [ns]
   std::uint64_t next_g_lidar_ = 0, next_camera_ = 0, next_a_lidar_ = 0, next_status_ = 0,
                 next_log_ = 0;
   std::uint64_t g_lidar_index_ = 0, camera_index_ = 0, a_lidar_index_ = 0;  //!< noise streams

@@ -160,12 +160,10 @@ class Layer {
     TsdfVoxel* voxels = nullptr;
   };
   static std::size_t hashOf(const Vec3i& i) {
-    std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.x())) *
-                          0x9E3779B97F4A7C15ull +
-                      static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.y())) *
-                          0xC2B2AE3D27D4EB4Full +
-                      static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.z())) *
-                          0x165667B19E3779F9ull;
+    std::uint64_t h =
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.x())) * 0x9E3779B97F4A7C15ull +
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.y())) * 0xC2B2AE3D27D4EB4Full +
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(i.z())) * 0x165667B19E3779F9ull;
     h ^= h >> 29;
     h *= 0xBF58476D1CE4E5B9ull;
     return static_cast<std::size_t>(h ^ (h >> 32));
