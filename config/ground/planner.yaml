@@ -30,7 +30,8 @@ confidence:                    # eq. 7-8; calibrated on the simulated worlds, do
   w_v: 0.5
   c_crit: 0.975                # σ(3.66): between stairs (≤ 3.5) and unknown-T^g gravel (≥ 3.8)
   lambda: 1.0
-  unknown_traversability: 0.5  # unknown terrain is neither safe (1) nor fatal (0)
+  unknown_geometric: 0.5       # unknown terrain is neither safe (1) nor fatal (0)
+  unknown_semantic: 0.7        # no camera evidence: 4·0.5 + 3·0.7 = 4.1 > logit(C_crit), a barrier needs evidence
 deployment:
   go_threshold: 0.9
   phi_deploy: 0.55             # frontier gain beyond a barrier worth a deployment

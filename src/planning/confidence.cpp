@@ -12,7 +12,8 @@ void ConfidenceConfig::validate() const {
   check(w_v, GE, 0.0, "w_v");
   checkInRange(c_crit, 0.0, 1.0, "c_crit");
   check(lambda, GE, 0.0, "lambda");
-  checkInRange(unknown_traversability, 0.0, 1.0, "unknown_traversability");
+  checkInRange(unknown_geometric, 0.0, 1.0, "unknown_geometric");
+  checkInRange(unknown_semantic, 0.0, 1.0, "unknown_semantic");
 }
 
 ConfidenceEvaluator::ConfidenceEvaluator(const ConfidenceConfig& config) : config_(config) {
@@ -21,8 +22,8 @@ ConfidenceEvaluator::ConfidenceEvaluator(const ConfidenceConfig& config) : confi
 
 double ConfidenceEvaluator::nodeConfidence(double trav_geometric, double trav_semantic,
                                            double gain) const {
-  const double tg = std::isfinite(trav_geometric) ? trav_geometric : config_.unknown_traversability;
-  const double ts = std::isfinite(trav_semantic) ? trav_semantic : config_.unknown_traversability;
+  const double tg = std::isfinite(trav_geometric) ? trav_geometric : config_.unknown_geometric;
+  const double ts = std::isfinite(trav_semantic) ? trav_semantic : config_.unknown_semantic;
   const double phi = std::isfinite(gain) ? gain : 0.0;
   const double x = config_.w_g * tg + config_.w_s * ts + config_.w_v * phi;
   return 1.0 / (1.0 + std::exp(-x));

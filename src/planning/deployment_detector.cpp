@@ -125,8 +125,12 @@ DecisionResult DeploymentDetector::decideOnce(const std::vector<EvaluatedPath>& 
 
 DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& paths) {
   const DecisionResult raw = decideOnce(paths);
-  if (raw.decision == current_ || current_ == Decision::kNoPath) {
-    current_ = raw.decision;  // leaving "no path" needs no confirmation: there is nothing to hold
+  // Leaving "no path" for exploring needs no confirmation: there is nothing to hold. A deployment
+  // always does: it hands the mission to the aerial robot and cannot be taken back.
+  if (raw.decision == current_ ||
+      (current_ == Decision::kNoPath && raw.decision != Decision::kDeploy)) {
+    current_ = raw.decision;
+    pending_ = raw.decision;
     pending_cycles_ = 0;
     return raw;
   }
@@ -141,12 +145,19 @@ DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& path
     pending_cycles_ = 0;
     return raw;
   }
+  const std::string seen = " ('" + std::string(decisionName(raw.decision)) + "' seen " +
+                           std::to_string(pending_cycles_) + "/" +
+                           std::to_string(config_.hysteresis_cycles) + " cycles)";
   // Not confirmed yet: keep the current decision if this cycle's paths still support it.
   DecisionResult held;
   if (tryDecision(current_, paths, &held)) {
-    held.reason += " (held; '" + std::string(decisionName(raw.decision)) + "' seen " +
-                   std::to_string(pending_cycles_) + "/" +
-                   std::to_string(config_.hysteresis_cycles) + " cycles)";
+    held.reason += " (held; " + seen.substr(2);
+    return held;
+  }
+  if (raw.decision == Decision::kDeploy) {  // wait, stopped, until the deployment is confirmed
+    current_ = Decision::kNoPath;
+    tryDecision(Decision::kNoPath, paths, &held);
+    held.reason = "waiting for a deployment to be confirmed" + seen;
     return held;
   }
   current_ = raw.decision;  // the current decision is impossible now: switch at once

@@ -234,7 +234,9 @@ void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
     if (m.action != visualization_msgs::Marker::DELETEALL) markers.markers.push_back(m);
   }
   if (r.deployment) {
-    mmsg::DeploymentZone zone = toMsg(*r.deployment);
+    DeploymentZone core_zone = *r.deployment;
+    core_zone.header = header;  // the core leaves the stamp to the node: this cycle's time
+    mmsg::DeploymentZone zone = toMsg(core_zone);
     zone_pub_.publish(zone);
     visualization_msgs::Marker m;
     m.header = zone.header;

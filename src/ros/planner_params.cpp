@@ -59,7 +59,8 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("confidence/w_v", &k.w_v)
       .optional("confidence/c_crit", &k.c_crit)
       .optional("confidence/lambda", &k.lambda)
-      .optional("confidence/unknown_traversability", &k.unknown_traversability);
+      .optional("confidence/unknown_geometric", &k.unknown_geometric)
+      .optional("confidence/unknown_semantic", &k.unknown_semantic);
 
   DeploymentDetectorConfig& d = c.deployment;
   p->optional("deployment/go_threshold", &d.go_threshold)

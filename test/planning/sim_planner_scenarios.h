@@ -155,9 +155,10 @@ inline HierarchicalPlannerConfig shippedPlannerConfig(std::uint32_t seed) {
   return c;
 }
 
-/// Runs two cycles from the scenario's pose (the second reuses the gain cache and samples a new
-/// G_L; a fresh planner takes its first decision at once, see DeploymentDetector::update) and
-/// returns the last cycle's result.
+/// Runs as many cycles from the scenario's pose as the detector's hysteresis needs (later cycles
+/// reuse the gain cache and sample a new G_L; exploring is decided at once, a deployment only after
+/// `hysteresis_cycles` agreeing cycles, see DeploymentDetector::update) and returns the last
+/// cycle's result.
 inline PlanResult planOnSimMaps(const SimMaps& maps, const HierarchicalPlannerConfig& config) {
   HierarchicalPlanner planner(config);
   const GridTerrainMap terrain(maps.grid);
@@ -165,7 +166,8 @@ inline PlanResult planOnSimMaps(const SimMaps& maps, const HierarchicalPlannerCo
   vc.frustum.max_range_m = config.gain.sensor_range_m;
   const TsdfVolumetricMap volume(maps.layer, vc);
   PlanResult r;
-  for (int k = 0; k < 2; ++k) r = planner.plan(maps.robot, &terrain, volume);
+  const int cycles = std::max(2, config.deployment.hysteresis_cycles);
+  for (int k = 0; k < cycles; ++k) r = planner.plan(maps.robot, &terrain, volume);
   return r;
 }
 

@@ -20,7 +20,9 @@ TEST(Confidence, NodeConfidenceIsTheSigmoidOfEq7) {
   EXPECT_DOUBLE_EQ(e.nodeConfidence(0.8, 0.6, 1.2), 1.0 / (1.0 + std::exp(-x)));
   EXPECT_DOUBLE_EQ(e.nodeConfidence(0.0, 0.0, 0.0), 0.5);
   // Unknown traversability takes the configured value, a non-finite gain counts as 0.
-  const double xu = 2.0 * 0.5 + 1.5 * 0.6;
+  const double xu = 2.0 * c.unknown_geometric + 1.5 * 0.6;
+  const double xs = 2.0 * 0.8 + 1.5 * c.unknown_semantic;
+  EXPECT_DOUBLE_EQ(e.nodeConfidence(0.8, std::nan(""), 0.0), 1.0 / (1.0 + std::exp(-xs)));
   EXPECT_DOUBLE_EQ(e.nodeConfidence(std::nan(""), 0.6, std::nan("")), 1.0 / (1.0 + std::exp(-xu)));
   EXPECT_GT(e.nodeConfidence(1.0, 1.0, 0.0), e.nodeConfidence(0.9, 1.0, 0.0));
 }

@@ -78,14 +78,30 @@ TEST_F(DetectorTest, HysteresisNeedsConsecutiveCyclesToSwitch) {
   const std::vector<EvaluatedPath> both = {good, blocked};
   const std::vector<EvaluatedPath> only_blocked = {blocked};
 
-  // Leaving "no path" needs no confirmation.
+  // Leaving "no path" for exploring needs no confirmation.
   DeploymentDetector a(dc);
   EXPECT_EQ(a.update(both).decision, Decision::kExplore);
-  // A decision that this cycle's paths cannot support any more is left at once.
+  // A deployment always does: the robot waits, stopped, until 3 consecutive cycles agree.
+  const auto waiting = a.update(only_blocked);
+  EXPECT_EQ(waiting.decision, Decision::kNoPath);
+  EXPECT_NE(waiting.reason.find("waiting for a deployment to be confirmed ('deploy' seen 1/3"),
+            std::string::npos)
+      << waiting.reason;
+  EXPECT_EQ(a.update(only_blocked).decision, Decision::kNoPath);
   EXPECT_EQ(a.update(only_blocked).decision, Decision::kDeploy);
+
+  // A deployment seen in fewer consecutive cycles is never declared.
+  DeploymentDetector flicker(dc);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(flicker.update(only_blocked).decision, Decision::kNoPath);
+    EXPECT_EQ(flicker.update(only_blocked).decision, Decision::kNoPath);
+    EXPECT_EQ(flicker.update({}).decision, Decision::kNoPath);
+  }
 
   // A decision that can still be held changes only after 3 consecutive cycles agree.
   DeploymentDetector b(dc);
+  EXPECT_EQ(b.update(only_blocked).decision, Decision::kNoPath);
+  EXPECT_EQ(b.update(only_blocked).decision, Decision::kNoPath);
   EXPECT_EQ(b.update(only_blocked).decision, Decision::kDeploy);
   const auto held = b.update(both);
   EXPECT_EQ(held.decision, Decision::kDeploy);

@@ -19,8 +19,14 @@ struct ConfidenceConfig {
   double w_v = 0.5;       //!< weight of the volumetric gain Φ(n) (eq. 7)
   double c_crit = 0.975;  //!< C(n) <= c_crit marks a node critical and penalizes its path (eq. 8)
   double lambda = 1.0;    //!< penalty exponent: a penalized path's Π_C is scaled by e^-λ (eq. 8)
-  //! T value used where T^g_avg or T^s_avg is unknown (NaN): neither safe (1) nor fatal (0).
-  double unknown_traversability = 0.5;
+  //! T^g used where T^g_avg is unknown (NaN: no elevation cell under the footprint): neither
+  //! safe (1) nor fatal (0).
+  double unknown_geometric = 0.5;
+  //! T^s used where T^s_avg is unknown (NaN: no occupied voxel with semantics under the footprint;
+  //! the camera sees far less than the LiDAR). Above unknown_geometric so that a footprint with no
+  //! evidence at all (w_g·0.5 + w_s·0.7 = 4.1) stays above logit(C_crit) = 3.66: a barrier needs
+  //! evidence (docs/planner_tuning.md).
+  double unknown_semantic = 0.7;
   void validate() const;
 };
 
