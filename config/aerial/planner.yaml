@@ -13,10 +13,13 @@ footprint_width_m: 0.5
 local_graph:
   half_extent_xy_m: 10.0       # the same 20 m box as the ground robot
   max_nodes: 600
-  collision_radius_m: 0.4      # half the diameter + 15 cm of margin for control error
+  collision_radius_m: 0.5      # half the diameter + 10 cm margin + 15 cm for the 0.1 m voxels and control error
 gain:
   range_m: 10.0                # the same OS1 as the Husky
   phi_min: 0.6
+deployment:
+  w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
+  commit_radius_m: 1.0
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node (config/aerial/tsdf.yaml)
   voxels_per_side: 8

@@ -37,6 +37,8 @@ deployment:
   phi_deploy: 0.55             # frontier gain beyond a barrier worth a deployment
   w_confidence: 4.0            # Π_C saturates near 1: a 0.01 difference outweighs 0.08 of Φ
   hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
+  w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
+  commit_radius_m: 1.0
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -34,3 +34,5 @@ aerial:
   clearance_margin_m: 0.1      # kept on top of the radius; the aerial planner keeps 0.4 m
   endurance_s: 480.0           # 8 min of flight (issue 9)
   goal_tolerance_m: 0.2
+  command: planned_path        # follow the aerial planner's whole path (3D pure pursuit); or way_point
+  lookahead_m: 0.3             # carrot along the path: a bend around a slab is flown, not cut

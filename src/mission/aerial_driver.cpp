@@ -30,6 +30,7 @@ void AerialDriverConfig::validate() const {
   check(max_yaw_rate_radps, GT, 0.0, "max_yaw_rate_radps");
   check(radius_m, GT, 0.0, "radius_m");
   check(clearance_margin_m, GE, 0.0, "clearance_margin_m");
+  check(lookahead_m, GT, 0.0, "lookahead_m");
   check(endurance_s, GT, 0.0, "endurance_s");
   check(goal_tolerance_m, GT, 0.0, "goal_tolerance_m");
   check(landed_height_m, GT, 0.0, "landed_height_m");
@@ -90,7 +91,15 @@ bool AerialDriver::launch() {
 
 void AerialDriver::setWaypoint(const Vec3d& p_W) {
   if (!p_W.allFinite()) throw std::invalid_argument("AerialDriver: non-finite way point");
-  waypoint_ = p_W;
+  path_.setPath({p_W});
+}
+
+void AerialDriver::setPath(const std::vector<Vec3d>& path_W) {
+  for (const Vec3d& p : path_W) {
+    if (!p.allFinite()) throw std::invalid_argument("AerialDriver: non-finite path point");
+  }
+  path_.setPath(path_W);
+  path_.advance(T_W_A_.translation(), config_.lookahead_m);
 }
 
 bool AerialDriver::tryMove(const Vec3d& next) {
@@ -148,11 +157,12 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
       v_des.z() =
           std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
     }
-  } else if (state_ == AerialState::kFlying && waypoint_) {
-    const Vec3d d = *waypoint_ - p;
-    const double dist = d.norm();
-    if (dist > 0.5 * config_.goal_tolerance_m) {
-      v_des = d / dist * std::min(config_.max_speed_mps, std::sqrt(2 * a * dist));
+  } else if (state_ == AerialState::kFlying && !path_.empty()) {
+    path_.advance(p, config_.lookahead_m);
+    const Vec3d d = path_.carrot(p, config_.lookahead_m) - p;
+    const double dist = d.norm(), to_end = path_.distanceToEnd(p);
+    if (to_end > 0.5 * config_.goal_tolerance_m && dist > 1e-9) {
+      v_des = d / dist * std::min(config_.max_speed_mps, std::sqrt(2 * a * to_end));
       if (std::abs(v_des.z()) > config_.max_vertical_mps) {
         v_des *= config_.max_vertical_mps / std::abs(v_des.z());
       }

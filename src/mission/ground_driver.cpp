@@ -59,66 +59,19 @@ GroundDriver::GroundDriver(const TraversalCheck& check, const GroundDriverConfig
 void GroundDriver::setGoal(const Vec3d& goal_W) { setPath({goal_W}); }
 
 void GroundDriver::setPath(const std::vector<Vec3d>& path_W) {
-  path_.clear();
+  std::vector<Vec2d> path;
   for (const Vec3d& p : path_W) {
     if (!p.allFinite()) throw std::invalid_argument("GroundDriver: non-finite path point");
-    path_.push_back(p.head<2>());
+    path.push_back(p.head<2>());
   }
-  segment_ = 0;
+  path_.setPath(std::move(path));
   state_ = path_.empty() ? DriveState::kIdle : DriveState::kDriving;
-  advanceProgress();
+  path_.advance(xy_, config_.lookahead_m);
 }
 
 void GroundDriver::clearGoal() {
   path_.clear();
-  segment_ = 0;
   state_ = DriveState::kIdle;
-}
-
-void GroundDriver::advanceProgress() {
-  // Skip the segments whose end is behind the robot (projection past the end) or very near.
-  while (segment_ + 1 < path_.size()) {
-    const Vec2d a = path_[segment_];
-    const Vec2d b = path_[segment_ + 1];
-    const Vec2d ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? (xy_ - a).dot(ab) / len2 : 1.0;
-    if (t >= 1.0 || (b - xy_).norm() < config_.lookahead_m) {
-      ++segment_;
-    } else {
-      break;
-    }
-  }
-}
-
-Vec2d GroundDriver::target() const {
-  if (path_.size() == 1 || segment_ + 1 >= path_.size()) return path_.back();
-  // The carrot: lookahead_m ahead of the robot's projection on the current segment.
-  const Vec2d a = path_[segment_], b = path_[segment_ + 1];
-  const Vec2d ab = b - a;
-  const double len = ab.norm();
-  const double s = len > 0 ? std::clamp((xy_ - a).dot(ab) / len, 0.0, len) : 0.0;
-  double remaining = config_.lookahead_m;
-  std::size_t k = segment_;
-  Vec2d p = a;
-  if (len > 0) p += (s / len) * ab;
-  while (k + 1 < path_.size()) {
-    const Vec2d next = path_[k + 1];
-    const double d = (next - p).norm();
-    if (d >= remaining) return p + (remaining / d) * (next - p);
-    remaining -= d;
-    p = next;
-    ++k;
-  }
-  return path_.back();
-}
-
-double GroundDriver::distanceToEnd() const {
-  if (path_.empty()) return 0.0;
-  double d = (path_[std::min(segment_ + 1, path_.size() - 1)] - xy_).norm();
-  for (std::size_t k = segment_ + 1; k + 1 < path_.size(); ++k)
-    d += (path_[k + 1] - path_[k]).norm();
-  return d;
 }
 
 void GroundDriver::step(double dt) {
@@ -126,12 +79,12 @@ void GroundDriver::step(double dt) {
     throw std::invalid_argument("GroundDriver: dt must be > 0");
   double v_des = 0.0, w_des = 0.0;
   if (state_ == DriveState::kDriving) {
-    advanceProgress();
-    const double to_end = distanceToEnd();
-    if ((path_.back() - xy_).norm() <= config_.goal_tolerance_m && segment_ + 1 >= path_.size()) {
+    path_.advance(xy_, config_.lookahead_m);
+    const double to_end = path_.distanceToEnd(xy_);
+    if ((path_.path().back() - xy_).norm() <= config_.goal_tolerance_m && path_.onLastSegment()) {
       state_ = DriveState::kArrived;
     } else {
-      const Vec2d d = target() - xy_;
+      const Vec2d d = path_.carrot(xy_, config_.lookahead_m) - xy_;
       const double err = wrapAngle(std::atan2(d.y(), d.x()) - yaw_);
       w_des = std::clamp(config_.heading_gain * err, -config_.max_angular_radps,
                          config_.max_angular_radps);

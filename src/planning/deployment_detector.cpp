@@ -15,6 +15,8 @@ void DeploymentDetectorConfig::validate() const {
   check(w_gain, GE, 0.0, "w_gain");
   check(w_length, GE, 0.0, "w_length");
   check(hysteresis_cycles, GE, 1, "hysteresis_cycles");
+  check(w_commit, GE, 0.0, "w_commit");
+  check(commit_radius_m, GT, 0.0, "commit_radius_m");
 }
 
 const char* decisionName(Decision d) {
@@ -31,11 +33,14 @@ const char* decisionName(Decision d) {
 
 DeploymentDetector::DeploymentDetector(const DeploymentDetectorConfig& config) : config_(config) {
   config_.validate();
+  commitment_.bonus = config_.w_commit;
+  commitment_.radius_m = config_.commit_radius_m;
 }
 
 void DeploymentDetector::reset() {
   current_ = pending_ = Decision::kNoPath;
   pending_cycles_ = 0;
+  commitment_.goal.reset();
 }
 
 namespace {
@@ -57,7 +62,8 @@ bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
     const double gain = maxFrontierGain(p, 0);
     const double u = config_.w_confidence * p.confidence.confidence +
                      config_.w_gain * (std::isfinite(gain) ? gain : 0.0) -
-                     config_.w_length * p.length_m;
+                     config_.w_length * p.length_m +
+                     (p.positions.empty() ? 0.0 : commitment_.bonusFor(p.positions.back()));
     if (!found || u > out->utility) {
       *out = DecisionResult{Decision::kExplore, i, 0, {}, u, ""};
       std::ostringstream os;
@@ -124,6 +130,15 @@ DecisionResult DeploymentDetector::decideOnce(const std::vector<EvaluatedPath>& 
 }
 
 DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& paths) {
+  DecisionResult r = updateDecision(paths);
+  if (r.decision == Decision::kExplore && r.path_index < paths.size() &&
+      !paths[r.path_index].positions.empty()) {
+    commitment_.goal = paths[r.path_index].positions.back();
+  }
+  return r;
+}
+
+DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPath>& paths) {
   const DecisionResult raw = decideOnce(paths);
   // Leaving "no path" for exploring needs no confirmation: there is nothing to hold. A deployment
   // always does: it hands the mission to the aerial robot and cannot be taken back.

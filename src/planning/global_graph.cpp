@@ -108,7 +108,8 @@ IndexedGraph GlobalGraph::graph() const {
 }
 
 std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w_length,
-                                                     std::vector<NodeId>* node_ids) const {
+                                                     std::vector<NodeId>* node_ids,
+                                                     const GoalCommitment& commitment) const {
   const auto start = nearestTrajectoryNode(from);
   if (!start || frontiers_.empty()) return std::nullopt;
   const IndexedGraph g = graph();
@@ -117,7 +118,8 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
   double best_u = -std::numeric_limits<double>::infinity();
   for (std::size_t i = trajectory_.size(); i < g.nodes.size(); ++i) {
     if (!tree.reachable(i)) continue;
-    const double u = g.nodes[i].volumetric_gain - w_length * tree.distance[i];
+    const double u = g.nodes[i].volumetric_gain - w_length * tree.distance[i] +
+                     commitment.bonusFor(g.nodes[i].position);
     if (u > best_u) {
       best_u = u;
       best = i;

@@ -185,7 +185,11 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Volum
       r->status = PlannerStatus::kDeployment;
       break;
     case Decision::kNoPath:
-      r->repositioning = global_.repositioningPath(robot.position, config_.deployment.w_length);
+      r->repositioning = global_.repositioningPath(robot.position, config_.deployment.w_length,
+                                                   nullptr, detector_.commitment());
+      // Stay with this target next cycle too, unless a local path leads on near it.
+      detector_.commitTo(r->repositioning ? std::optional<Vec3d>(r->repositioning->back())
+                                          : std::nullopt);
       r->status = r->repositioning ? PlannerStatus::kRepositioning : PlannerStatus::kComplete;
       break;
   }

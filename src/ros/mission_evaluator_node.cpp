@@ -22,6 +22,10 @@
 namespace me {
 namespace {
 
+// A message stamped 0 (a publisher that left the header empty) counts at its arrival: a zero
+// stamp would otherwise set the mission's start to t = 0 and every relative time with it.
+double stampOrNow(const ros::Time& stamp) { return (stamp.isZero() ? ros::Time::now() : stamp).toSec(); }
+
 std::string valueOf(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
   for (const auto& kv : s.values) {
     if (kv.key == key) return kv.value;
@@ -78,7 +82,7 @@ void MissionEvaluation::onPose(EvalRobot r, double t_s, const Transform& T_map_B
 void MissionEvaluation::onDeploymentZone(const marsupial_explorer::DeploymentZone& z,
                                          const Transform& T_map_frame) {
   DeploymentRecord d;
-  d.t_s = z.header.stamp.toSec();
+  d.t_s = stampOrNow(z.header.stamp);
   d.id = z.id;
   d.p_W = T_map_frame * toVec(z.pose.position);
   d.path_confidence = z.path_confidence;
@@ -98,7 +102,7 @@ void MissionEvaluation::onAerialDeploymentZone(const marsupial_explorer::Deploym
 void MissionEvaluation::onHandoffLog(const diagnostic_msgs::DiagnosticArray& log) {
   for (const auto& s : log.status) {
     HandoffRecord r;
-    r.t_s = log.header.stamp.toSec();
+    r.t_s = stampOrNow(log.header.stamp);
     r.id = std::strtoull(valueOf(s, "id").c_str(), nullptr, 10);
     r.outcome = valueOf(s, "outcome");
     r.payload_bytes = numberOf(valueOf(s, "payload_bytes"));
@@ -113,7 +117,7 @@ void MissionEvaluation::onHandoffLog(const diagnostic_msgs::DiagnosticArray& log
 void MissionEvaluation::onHandoffLog(const marsupial_explorer::HandoffLog& log) {
   using marsupial_explorer::HandoffLog;
   HandoffRecord r;
-  r.t_s = log.header.stamp.toSec();
+  r.t_s = stampOrNow(log.header.stamp);
   r.id = log.id;
   switch (log.outcome) {
     case HandoffLog::ACCEPTED:
@@ -190,7 +194,7 @@ void MissionEvaluation::onPlannerStatus(EvalRobot r, double t_s, const std::stri
 }
 
 void MissionEvaluation::onDiagnostics(const diagnostic_msgs::DiagnosticArray& a) {
-  const double t = a.header.stamp.toSec();
+  const double t = stampOrNow(a.header.stamp);
   std::vector<NodeCpuRecord> cpu;
   for (const auto& s : a.status) {
     if (s.name == "mission_sim: ground") {

@@ -57,6 +57,7 @@ void MissionSimNode::Config::validate() const {
   check(aerial_lidar_rate_mounted_hz, LE, physics_rate_hz, "aerial/lidar_rate_mounted_hz");
   check(status_rate_hz, GT, 0.0, "status_rate_hz");
   checkOneOf(ground_command, {"planned_path", "way_point"}, "ground/command");
+  checkOneOf(aerial_command, {"planned_path", "way_point"}, "aerial/command");
   check(command_timeout_s, GE, 0.0, "ground/command_timeout_s");
   checkNotEmpty(map_frame, "map_frame");
   if (aerial_odom_in_map.size() != 4) {
@@ -82,6 +83,7 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
       .optional("ground/camera_rate_hz", &config_.camera_rate_hz)
       .optional("ground/command", &config_.ground_command)
       .optional("ground/command_timeout_s", &config_.command_timeout_s)
+      .optional("aerial/command", &config_.aerial_command)
       .optional("aerial/lidar_rate_hz", &config_.aerial_lidar_rate_hz)
       .optional("aerial/lidar_rate_mounted_hz", &config_.aerial_lidar_rate_mounted_hz)
       .optional("aerial/odom_in_map", &config_.aerial_odom_in_map);
@@ -105,7 +107,8 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
       .optional("aerial/radius_m", &ac.radius_m)
       .optional("aerial/clearance_margin_m", &ac.clearance_margin_m)
       .optional("aerial/endurance_s", &ac.endurance_s)
-      .optional("aerial/goal_tolerance_m", &ac.goal_tolerance_m);
+      .optional("aerial/goal_tolerance_m", &ac.goal_tolerance_m)
+      .optional("aerial/lookahead_m", &ac.lookahead_m);
   if (seed < 0) throw ConfigError("seed", "= " + std::to_string(seed) + " must be >= 0");
   config_.seed = static_cast<std::uint64_t>(seed);
   check(start_time_s, GT, 0.0, "start_time_s");
@@ -146,7 +149,13 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
   } else {
     g_wp_sub_ = nh.subscribe("/ground/way_point", 2, &MissionSimNode::groundWaypointCallback, this);
   }
-  a_wp_sub_ = nh.subscribe("/aerial/way_point", 2, &MissionSimNode::aerialWaypointCallback, this);
+  if (config_.aerial_command == "planned_path") {
+    a_path_sub_ =
+        nh.subscribe("/aerial/planned_path", 2, &MissionSimNode::aerialPathCallback, this);
+  } else {
+    a_wp_sub_ =
+        nh.subscribe("/aerial/way_point", 2, &MissionSimNode::aerialWaypointCallback, this);
+  }
   // graph_handoff_node publishes unified_graph (latched) only when it accepted a handoff.
   unified_sub_ =
       nh.subscribe("/aerial/unified_graph", 1, &MissionSimNode::unifiedGraphCallback, this);
@@ -391,16 +400,21 @@ bool MissionSimNode::toWorld(const std::string& frame, const Vec3d& p, bool aeri
   return false;
 }
 
-void MissionSimNode::pathCallback(const nav_msgs::Path::ConstPtr& msg) {
-  std::vector<Vec3d> path;
-  for (const auto& ps : msg->poses) {
+bool MissionSimNode::pathToWorld(const nav_msgs::Path& msg, bool aerial,
+                                 std::vector<Vec3d>* path_W) {
+  for (const auto& ps : msg.poses) {
     Vec3d p_W;
     const auto& q = ps.pose.position;
-    const std::string& frame =
-        ps.header.frame_id.empty() ? msg->header.frame_id : ps.header.frame_id;
-    if (!toWorld(frame, Vec3d(q.x, q.y, q.z), false, &p_W)) return;
-    path.push_back(p_W);
+    const std::string& frame = ps.header.frame_id.empty() ? msg.header.frame_id : ps.header.frame_id;
+    if (!toWorld(frame, Vec3d(q.x, q.y, q.z), aerial, &p_W)) return false;
+    path_W->push_back(p_W);
   }
+  return true;
+}
+
+void MissionSimNode::pathCallback(const nav_msgs::Path::ConstPtr& msg) {
+  std::vector<Vec3d> path;
+  if (!pathToWorld(*msg, false, &path)) return;
   ground_->setPath(path);
   ++ground_commands_;
   have_command_ = !path.empty();
@@ -424,6 +438,15 @@ void MissionSimNode::aerialWaypointCallback(const geometry_msgs::PoseStamped::Co
   // The aerial planner plans while the drone rides; only airborne commands count.
   if (!aerial_->airborne()) return;
   aerial_->setWaypoint(p_W);
+  ++aerial_waypoints_;
+}
+
+void MissionSimNode::aerialPathCallback(const nav_msgs::Path::ConstPtr& msg) {
+  std::vector<Vec3d> path;
+  if (!pathToWorld(*msg, true, &path)) return;
+  // The aerial planner plans while the drone rides; only airborne commands count.
+  if (!aerial_->airborne()) return;
+  aerial_->setPath(path);
   ++aerial_waypoints_;
 }
 

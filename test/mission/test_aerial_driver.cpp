@@ -87,6 +87,48 @@ TEST(AerialDriver, RespectsTheSpeedLimitAndReachesItsWayPoint) {
   EXPECT_GE(d.minClearanceM(), c.radius_m + c.clearance_margin_m);
 }
 
+// A path around a bend is flown along the path; the straight line to its end would cut the rock.
+TEST(AerialDriver, FollowsAPathAroundABendThatAWayPointWouldCut) {
+  const World w = World::fromYamlString(
+      "name: bend\nstart: {position: [1, 0, 0]}\n"
+      "tunnels: [{name: t, points: [[0, 0, 0], [10, 0, 0], [10, 10, 0]], width_m: 3.0, "
+      "height_m: 3.0}]\n");
+  AerialDriverConfig c;
+  const Transform T = makeTransformXyzYaw(2, 0, 0, 0);
+  const Vec3d end(10, 8, 1.2);
+  auto fly = [&](bool as_path, double* max_off_path) {
+    AerialDriver d(w, c, T);
+    d.launch();
+    runUntil(&d, AerialState::kFlying, 20.0, T);
+    if (as_path) {
+      d.setPath({d.pose().translation(), Vec3d(10, 0, 1.2), end});
+    } else {
+      d.setWaypoint(end);
+    }
+    *max_off_path = 0;
+    for (double t = 0; t < 40 && (d.pose().translation() - end).norm() > c.goal_tolerance_m;
+         t += kDt) {
+      d.step(kDt, T);
+      const Vec3d p = d.pose().translation();
+      // Distance to the polyline: the nearer of the two legs.
+      const double leg1 = std::hypot(p.y(), p.z() - 1.2) + std::max(0.0, p.x() - 10.0);
+      const double leg2 = std::hypot(p.x() - 10.0, p.z() - 1.2) + std::max(0.0, -p.y());
+      *max_off_path = std::max(*max_off_path, std::min(leg1, leg2));
+    }
+    return d;
+  };
+  double off = 0;
+  const AerialDriver along = fly(true, &off);
+  EXPECT_LT((along.pose().translation() - end).norm(), c.goal_tolerance_m);
+  EXPECT_EQ(along.refusedSteps(), 0u);
+  EXPECT_LE(off, c.lookahead_m);
+  EXPECT_GE(along.minClearanceM(), c.radius_m + c.clearance_margin_m);
+  // The same end as a single way point: the drone heads into the rock and is stopped.
+  const AerialDriver cut = fly(false, &off);
+  EXPECT_GT((cut.pose().translation() - end).norm(), 1.0);
+  EXPECT_GT(cut.refusedSteps(), 0u);
+}
+
 TEST(AerialDriver, NeverComesCloserToTheRockThanRadiusPlusMargin) {
   const World w = corridor();
   AerialDriverConfig c;
@@ -165,8 +207,12 @@ TEST(AerialDriver, RefusesBadConfig) {
   c = AerialDriverConfig();
   c.max_vertical_mps = 2.0 * c.max_speed_mps;
   EXPECT_THROW(AerialDriver(w, c, Transform::Identity()), ConfigError);
+  c = AerialDriverConfig();
+  c.lookahead_m = 0.0;
+  EXPECT_THROW(AerialDriver(w, c, Transform::Identity()), ConfigError);
   AerialDriver d(w, AerialDriverConfig(), makeTransformXyzYaw(2, 0, 0, 0));
   EXPECT_THROW(d.setWaypoint(Vec3d(0, NAN, 0)), std::invalid_argument);
+  EXPECT_THROW(d.setPath({Vec3d(1, 0, 1), Vec3d(NAN, 0, 1)}), std::invalid_argument);
   EXPECT_THROW(d.step(-1.0, Transform::Identity()), std::invalid_argument);
 }
 

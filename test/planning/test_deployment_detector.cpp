@@ -115,5 +115,34 @@ TEST_F(DetectorTest, HysteresisNeedsConsecutiveCyclesToSwitch) {
   EXPECT_EQ(b.current(), Decision::kExplore);
 }
 
+// Two frontiers of about the same utility: the one followed last cycle keeps being chosen.
+TEST_F(DetectorTest, StaysWithTheGoalItFollowedLastCycle) {
+  DeploymentDetectorConfig dc;
+  auto ending_at = [&](double y, double gain) {
+    auto p = makePath(0, {0.95, 0.95, 0.95}, gain, eval_);
+    p.positions.back() = Vec3d(2, y, 0);
+    return p;
+  };
+  DeploymentDetector d(dc);
+  // Cycle 1: the left frontier is a little better.
+  auto r = d.update({ending_at(5, 0.80), ending_at(-5, 0.75)});
+  ASSERT_EQ(r.decision, Decision::kExplore);
+  EXPECT_EQ(r.path_index, 0u);
+  ASSERT_TRUE(d.commitment().goal.has_value());
+  EXPECT_TRUE(d.commitment().goal->isApprox(Vec3d(2, 5, 0)));
+  // Cycle 2: a fresh graph rates the right one a little better; the left one (0.5 m from the
+  // goal) is kept.
+  r = d.update({ending_at(5.5, 0.75), ending_at(-5, 0.85)});
+  EXPECT_EQ(r.path_index, 0u) << r.reason;
+  // A much better frontier (by more than w_commit) wins.
+  r = d.update({ending_at(5.5, 0.75), ending_at(-5, 0.75 + 2.0 * dc.w_commit / dc.w_gain)});
+  EXPECT_EQ(r.path_index, 1u) << r.reason;
+  // Without commitment the second cycle would have turned back.
+  dc.w_commit = 0.0;
+  DeploymentDetector free(dc);
+  free.update({ending_at(5, 0.80), ending_at(-5, 0.75)});
+  EXPECT_EQ(free.update({ending_at(5.5, 0.75), ending_at(-5, 0.85)}).path_index, 1u);
+}
+
 }  // namespace
 }  // namespace me

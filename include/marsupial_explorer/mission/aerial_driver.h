@@ -6,11 +6,13 @@
 #pragma once
 
 #include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/mission/path_tracker.h"
 #include "marsupial_explorer/sim/ground_truth.h"
 #include "marsupial_explorer/sim/world.h"
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace me {
 
@@ -25,6 +27,7 @@ struct AerialDriverConfig {
   double clearance_margin_m = 0.1;  //!< kept on top of the radius [m], >= 0
   double endurance_s = 480.0;       //!< flight time from take-off to landing [s], > 0
   double goal_tolerance_m = 0.2;    //!< a way point is reached within this [m], > 0
+  double lookahead_m = 0.5;         //!< pure-pursuit carrot along a path [m], > 0
   double landed_height_m = 0.15;    //!< base_link above the floor when landed [m], > 0
   double max_substep_m = 0.05;      //!< translation checked per sub-step [m], > 0
   void validate() const;
@@ -41,8 +44,11 @@ class AerialDriver {
   /// The handoff was accepted: take off (only while mounted; returns false otherwise).
   bool launch();
   /// A way point to fly to (world frame); ignored until airborne. yaw: none = face the motion.
+  /// Replaces any path.
   void setWaypoint(const Vec3d& p_W);
-  void clearWaypoint() { waypoint_.reset(); }
+  /// A path to follow (world frame), pure pursuit in 3D; an empty path hovers.
+  void setPath(const std::vector<Vec3d>& path_W);
+  void clearWaypoint() { path_.clear(); }
 
   /// Advances dt_s [s] (> 0); T_W_G is the ground robot's pose (followed while mounted).
   void step(double dt_s, const Transform& T_W_G);
@@ -77,7 +83,7 @@ class AerialDriver {
   Transform T_W_A_ = Transform::Identity();
   Vec3d vel_ = Vec3d::Zero();
   double yaw_ = 0.0;
-  std::optional<Vec3d> waypoint_;
+  PathTracker<3> path_;
   double takeoff_z_ = 0.0;
   double flight_time_s_ = 0.0, distance_m_ = 0.0, max_speed_ = 0.0;
   double min_clearance_m_ = std::numeric_limits<double>::infinity();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/mission/path_tracker.h"
 #include "marsupial_explorer/mission/traversal_check.h"
 
 #include <string>
@@ -60,9 +61,6 @@ class GroundDriver {
   const GroundDriverConfig& config() const { return config_; }
 
  private:
-  Vec2d target() const;  //!< the carrot point
-  double distanceToEnd() const;
-  void advanceProgress();
   void updatePose();
 
   const TraversalCheck* check_;
@@ -70,8 +68,7 @@ class GroundDriver {
   Vec2d xy_;
   double z_ = 0.0, yaw_ = 0.0, v_ = 0.0, w_ = 0.0;
   Transform T_W_B_ = Transform::Identity();
-  std::vector<Vec2d> path_;  //!< empty: no goal
-  std::size_t segment_ = 0;  //!< progress along path_
+  PathTracker<2> path_;  //!< empty: no goal
   DriveState state_ = DriveState::kIdle;
   bool stuck_ = false;
   Vec2d stuck_xy_ = Vec2d::Zero();

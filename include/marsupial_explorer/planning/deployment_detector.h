@@ -7,6 +7,7 @@
 #include "marsupial_explorer/common/types.h"
 #include "marsupial_explorer/planning/confidence.h"
 #include "marsupial_explorer/planning/dtw.h"
+#include "marsupial_explorer/planning/goal_commitment.h"
 
 #include <string>
 #include <vector>
@@ -32,6 +33,10 @@ struct DeploymentDetectorConfig {
   double w_gain = 0.5;
   double w_length = 0.02;     //!< [1/m]
   int hysteresis_cycles = 3;  //!< consecutive cycles a changed decision needs before it holds
+  //! goal commitment: utility added to a confident path ending within commit_radius_m of the
+  //! goal followed last cycle (0.2 = 10 m of path length at w_length 0.02, or 0.4 of Φ)
+  double w_commit = 0.2;
+  double commit_radius_m = 1.0;  //!< [m], > 0
   void validate() const;
 };
 
@@ -56,9 +61,14 @@ class DeploymentDetector {
   /// The decision in force after this cycle (hysteresis applied).
   DecisionResult update(const std::vector<EvaluatedPath>& paths);
   Decision current() const { return current_; }
+  /// The goal followed after the last update (the chosen explore path's end), with the bonus.
+  const GoalCommitment& commitment() const { return commitment_; }
+  /// Another goal to stay with (e.g. a repositioning target), or none.
+  void commitTo(const std::optional<Vec3d>& goal) { commitment_.goal = goal; }
   void reset();
 
  private:
+  DecisionResult updateDecision(const std::vector<EvaluatedPath>& paths);
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDecision(Decision d, const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
@@ -67,6 +77,7 @@ class DeploymentDetector {
   Decision current_ = Decision::kNoPath;
   Decision pending_ = Decision::kNoPath;
   int pending_cycles_ = 0;
+  GoalCommitment commitment_;
 };
 
 }  // namespace me

@@ -6,6 +6,7 @@
 
 #include "marsupial_explorer/common/navigation_graph.h"
 #include "marsupial_explorer/planning/dtw.h"
+#include "marsupial_explorer/planning/goal_commitment.h"
 #include "marsupial_explorer/planning/indexed_graph.h"
 
 #include <functional>
@@ -46,9 +47,11 @@ class GlobalGraph {
   /// Trajectory chain + frontiers, each frontier linked to its nearest trajectory node.
   IndexedGraph graph() const;
   /// Shortest path along the graph from the trajectory node nearest to `from` to the frontier
-  /// with the best gain − w_length·distance; nullopt when there are no frontiers.
+  /// with the best gain − w_length·distance (+ the commitment's bonus for a frontier near the goal
+  /// followed last cycle); nullopt when there are no frontiers.
   std::optional<Path3d> repositioningPath(const Vec3d& from, double w_length,
-                                          std::vector<NodeId>* node_ids = nullptr) const;
+                                          std::vector<NodeId>* node_ids = nullptr,
+                                          const GoalCommitment& commitment = {}) const;
 
  private:
   std::optional<std::size_t> nearestTrajectoryNode(const Vec3d& p) const;

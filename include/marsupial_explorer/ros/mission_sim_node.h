@@ -44,6 +44,7 @@ class MissionSimNode {
     double aerial_lidar_rate_mounted_hz = 2.0;    //!< while riding on the Husky, 0 = off
     double status_rate_hz = 1.0;                  //!< mission_sim/status per sim second
     std::string ground_command = "planned_path";  //!< planned_path | way_point
+    std::string aerial_command = "planned_path";  //!< planned_path | way_point
     double command_timeout_s = 5.0;  //!< stop when no command for this long (sim) [s], 0 = never
     std::string map_frame = "map";
     std::vector<double> aerial_odom_in_map = {0.0, 0.0, 0.0, 0.0};  //!< [x, y, z, yaw]
@@ -61,9 +62,12 @@ class MissionSimNode {
   void publishCamera(const ros::Time& stamp, std::uint64_t index);
   void publishAerialLidar(const ros::Time& stamp, std::uint64_t index);
   void publishStatus(const ros::Time& stamp);
+  /// A planner's path in the world frame; false (and a counted drop) on an unknown frame.
+  bool pathToWorld(const nav_msgs::Path& msg, bool aerial, std::vector<Vec3d>* path_W);
   void pathCallback(const nav_msgs::Path::ConstPtr& msg);
   void groundWaypointCallback(const geometry_msgs::PoseStamped::ConstPtr& msg);
   void aerialWaypointCallback(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void aerialPathCallback(const nav_msgs::Path::ConstPtr& msg);
   void unifiedGraphCallback(const marsupial_explorer::NavigationGraph::ConstPtr& msg);
   void launchAerial(const std::string& why);
   /// Point of a command in the world frame; false (counted) for an unknown frame.
@@ -82,7 +86,7 @@ class MissionSimNode {
   ros::Publisher clock_pub_, tf_pub_, tf_static_pub_, status_pub_;
   ros::Publisher g_lidar_pub_, g_color_pub_, g_color_info_pub_, g_depth_pub_, g_depth_info_pub_,
       g_odom_pub_, g_truth_pub_, g_class_pub_, a_lidar_pub_, a_odom_pub_, a_truth_pub_;
-  ros::Subscriber path_sub_, g_wp_sub_, a_wp_sub_, unified_sub_;
+  ros::Subscriber path_sub_, g_wp_sub_, a_wp_sub_, a_path_sub_, unified_sub_;
   ros::WallTimer timer_;
 
   std::uint64_t step_ = 0;      //!< physics steps done

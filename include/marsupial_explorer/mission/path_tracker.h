@@ -1,0 +1,83 @@
+// Progress along a polyline and the pure-pursuit carrot on it, in 2D (the Husky) or 3D (the
+// drone): the simulated robots of the closed-loop mission follow their planner's whole path, so a
+// bend is flown or driven as planned instead of cut towards a way point further along.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace me {
+
+template <int Dim>
+class PathTracker {
+ public:
+  using Point = Eigen::Matrix<double, Dim, 1>;
+
+  void setPath(std::vector<Point> path) {
+    path_ = std::move(path);
+    segment_ = 0;
+  }
+  void clear() { setPath({}); }
+  bool empty() const { return path_.empty(); }
+  const std::vector<Point>& path() const { return path_; }
+  std::size_t segment() const { return segment_; }
+  bool onLastSegment() const { return segment_ + 1 >= path_.size(); }
+
+  /// Skips the segments whose end is behind `at` (projection past the end) or within
+  /// `lookahead` of it.
+  void advance(const Point& at, double lookahead) {
+    while (segment_ + 1 < path_.size()) {
+      const Point a = path_[segment_], b = path_[segment_ + 1];
+      const Point ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? (at - a).dot(ab) / len2 : 1.0;
+      if (t >= 1.0 || (b - at).norm() < lookahead) {
+        ++segment_;
+      } else {
+        break;
+      }
+    }
+  }
+
+  /// The carrot: `lookahead` along the path ahead of `at`'s projection on the current segment
+  /// (the path's end when that is nearer). Requires a non-empty path.
+  Point carrot(const Point& at, double lookahead) const {
+    if (path_.size() == 1 || segment_ + 1 >= path_.size()) return path_.back();
+    const Point a = path_[segment_], b = path_[segment_ + 1];
+    const Point ab = b - a;
+    const double len = ab.norm();
+    const double s = len > 0 ? std::clamp((at - a).dot(ab) / len, 0.0, len) : 0.0;
+    double remaining = lookahead;
+    std::size_t k = segment_;
+    Point p = a;
+    if (len > 0) p += (s / len) * ab;
+    while (k + 1 < path_.size()) {
+      const Point next = path_[k + 1];
+      const double d = (next - p).norm();
+      if (d >= remaining) return p + (remaining / d) * (next - p);
+      remaining -= d;
+      p = next;
+      ++k;
+    }
+    return path_.back();
+  }
+
+  /// Distance from `at` along the rest of the path to its end (0 for an empty path).
+  double distanceToEnd(const Point& at) const {
+    if (path_.empty()) return 0.0;
+    double d = (path_[std::min(segment_ + 1, path_.size() - 1)] - at).norm();
+    for (std::size_t k = segment_ + 1; k + 1 < path_.size(); ++k) {
+      d += (path_[k + 1] - path_[k]).norm();
+    }
+    return d;
+  }
+
+ private:
+  std::vector<Point> path_;  //!< empty: no goal
+  std::size_t segment_ = 0;  //!< progress along path_
+};
+
+}  // namespace me
