@@ -102,22 +102,58 @@ void AerialDriver::setPath(const std::vector<Vec3d>& path_W) {
   path_.advance(T_W_A_.translation(), config_.lookahead_m);
 }
 
-bool AerialDriver::tryMove(const Vec3d& next) {
+bool AerialDriver::allowed(const Vec3d& next, double d_next) const {
   const double need = config_.radius_m + config_.clearance_margin_m;
-  const double d_next = world_->signedDistance(next);
   // Inside the margin (e.g. after a take-off under a low roof) only moves away are allowed.
-  if (d_next < need && d_next < world_->signedDistance(T_W_A_.translation())) {
+  return !(d_next < need && d_next < world_->signedDistance(T_W_A_.translation()));
+}
+
+Vec3d AerialDriver::slide(const Vec3d& next) const {
+  // The flight controller's collision guard: drop the part of the step that goes towards the
+  // rock (along the signed distance's gradient) and keep the part along the surface.
+  const Vec3d p = T_W_A_.translation();
+  constexpr double h = 0.02;
+  Vec3d g;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d e = Vec3d::Unit(i) * h;
+    g[i] = world_->signedDistance(p + e) - world_->signedDistance(p - e);
+  }
+  if (!(g.norm() > 0.0)) return p;
+  g.normalize();
+  const Vec3d step = next - p;
+  return p + step - std::min(0.0, step.dot(g)) * g;
+}
+
+bool AerialDriver::tryMove(const Vec3d& wanted) {
+  const Vec3d p = T_W_A_.translation();
+  Vec3d next = wanted;
+  double d_next = world_->signedDistance(next);
+  if (!allowed(next, d_next)) {
+    // Too close ahead: the step is refused, but the guard slides along the rock when that keeps
+    // the clearance.
     ++refused_steps_;
-    if (!blocked_) {
-      char buf[96];
-      std::snprintf(buf, sizeof(buf), "refused: clearance %.2f m < %.2f m", d_next, need);
-      message_ = where(buf, next);
+    const Vec3d along = slide(wanted);
+    const double d_along = world_->signedDistance(along);
+    // A slide of under a tenth of the step is no way on: the drone stops (blocked).
+    if (!((along - p).norm() > 0.1 * (wanted - p).norm()) || !allowed(along, d_along)) {
+      if (!blocked_) {
+        char buf[96];
+        std::snprintf(buf, sizeof(buf), "refused: clearance %.2f m < %.2f m", d_next,
+                      config_.radius_m + config_.clearance_margin_m);
+        message_ = where(buf, wanted);
+      }
+      blocked_ = true;
+      return false;
     }
-    blocked_ = true;
-    return false;
+    if (!blocked_ && !sliding_) message_ = where("sliding along the rock", along);
+    sliding_ = true;
+    next = along;
+    d_next = d_along;
+  } else {
+    sliding_ = false;
   }
   blocked_ = false;
-  distance_m_ += (next - T_W_A_.translation()).norm();
+  distance_m_ += (next - p).norm();
   T_W_A_.translation() = next;
   min_clearance_m_ = std::min(min_clearance_m_, d_next);
   return true;

@@ -152,6 +152,24 @@ TEST(AerialDriver, NeverComesCloserToTheRockThanRadiusPlusMargin) {
   EXPECT_GE(d.minClearanceM(), need);
 }
 
+// A way point just above the allowed height under the roof: the guard refuses the climb but the
+// drone slides along the roof to below the way point instead of stopping dead.
+TEST(AerialDriver, SlidesAlongTheRoofWhereAStepWouldComeTooClose) {
+  const World w = corridor();
+  AerialDriverConfig c;
+  const Transform T = makeTransformXyzYaw(5, 0, 0, 0);
+  AerialDriver d(w, c, T);
+  d.launch();
+  runUntil(&d, AerialState::kFlying, 20.0, T);
+  d.setWaypoint(Vec3d(20, 0, 2.9));  // the roof is at 3 m: 2.65 m is the highest allowed
+  for (int i = 0; i < 2000; ++i) d.step(kDt, T);
+  const double need = c.radius_m + c.clearance_margin_m;
+  EXPECT_GT(d.refusedSteps(), 0u);
+  EXPECT_GE(d.minClearanceM(), need);
+  EXPECT_NEAR(d.pose().translation().x(), 20.0, 0.3);
+  EXPECT_GT(d.pose().translation().z(), 3.0 - need - 0.1);
+}
+
 TEST(AerialDriver, LandsWhenItsEnduranceIsSpent) {
   const World w = corridor();
   AerialDriverConfig c;

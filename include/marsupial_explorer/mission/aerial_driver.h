@@ -2,7 +2,9 @@
 // offset) until launch() — the handoff was accepted — then climbs to a flight height above the
 // floor, follows its way points with speed and acceleration limits, and never enters space
 // closer to the rock than its radius + margin (the world's signed distance; a move that would is
-// refused and reported). After its endurance budget it lands where it is. Not thread-safe.
+// refused and reported, and slides along the rock where that keeps the clearance, as a flight
+// controller's collision guard would). After its endurance budget it lands where it is.
+// Not thread-safe.
 #pragma once
 
 #include "marsupial_explorer/common/types.h"
@@ -66,14 +68,17 @@ class AerialDriver {
   double maxSpeedFlownMps() const { return max_speed_; }
   /// The smallest signed distance to the rock at any airborne position reached [m].
   double minClearanceM() const { return min_clearance_m_; }
-  /// Moves refused because they would come closer than radius + margin to the rock.
+  /// Moves refused because they would come closer than radius + margin to the rock (a refused
+  /// move may still slide along the rock where that keeps the clearance).
   std::size_t refusedSteps() const { return refused_steps_; }
   bool blocked() const { return blocked_; }                //!< the last attempted move was refused
   const std::string& message() const { return message_; }  //!< last event, in words
   const AerialDriverConfig& config() const { return config_; }
 
  private:
-  bool tryMove(const Vec3d& next);
+  bool tryMove(const Vec3d& wanted);
+  bool allowed(const Vec3d& next, double d_next) const;
+  Vec3d slide(const Vec3d& next) const;
   double floorBelow(const Vec3d& p) const;
 
   const World* world_;
@@ -88,7 +93,7 @@ class AerialDriver {
   double flight_time_s_ = 0.0, distance_m_ = 0.0, max_speed_ = 0.0;
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
   std::size_t refused_steps_ = 0;
-  bool blocked_ = false;
+  bool blocked_ = false, sliding_ = false;
   std::string message_ = "mounted";
 };
 
