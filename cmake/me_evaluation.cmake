@@ -59,3 +59,11 @@ if(CATKIN_ENABLE_TESTING AND TARGET me_evaluation_ros)
   me_use_ros(test_mission_evaluator_ros)
   add_dependencies(test_mission_evaluator_ros mission_evaluator_node)
 endif()
+
+# The short closed-loop mission on stairs_short (issue 9; here because
+# evaluation is the last module): sim_mission.launch with every node, the
+# evaluator's metrics.json checked by a Python test node (~150 simulated seconds).
+if(CATKIN_ENABLE_TESTING AND TARGET mission_sim_node AND TARGET mission_evaluator_node AND
+   TARGET graph_planner_node)
+  add_rostest(test/mission/short_mission.test)
+endif()

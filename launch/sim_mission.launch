@@ -20,6 +20,7 @@
                               explored from the start: docs/mission_sim_node.md)
          report_dir   ""      a directory: run mission_evaluator_node, which writes report.md,
                               metrics.json and PNGs there at duration_s (and then ends the launch)
+         exit_on_end  true    false: the evaluator stays up after writing the report (rostest)
   -->
   <arg name="world" default="stairs_gallery"/>
   <arg name="seed" default="7"/>
@@ -31,6 +32,7 @@
   <arg name="record_bag" default=""/>
   <arg name="record_sensors" default="false"/>
   <arg name="report_dir" default=""/>
+  <arg name="exit_on_end" default="true"/>
   <arg name="ground_tsdf_range_m" default="12.0"/>
 
   <param name="use_sim_time" value="true"/>
@@ -60,11 +62,11 @@
   <param name="/aerial/graph_handoff/publish_tf" value="false"/>
 
   <node if="$(eval report_dir != '')" pkg="marsupial_explorer" type="mission_evaluator_node"
-        name="mission_evaluator" output="screen" required="true">
+        name="mission_evaluator" output="screen" required="$(arg exit_on_end)">
     <param name="world" value="$(arg world)"/>
     <param name="report_dir" value="$(arg report_dir)"/>
     <param name="mission_duration_s" value="$(arg duration_s)"/>
-    <param name="exit_on_end" value="true"/>
+    <param name="exit_on_end" value="$(arg exit_on_end)"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="mission_rviz"

@@ -16,7 +16,7 @@ local_graph:
   collision_radius_m: 0.5      # half the diameter + 10 cm margin + 15 cm for the 0.1 m voxels and control error
 gain:
   range_m: 10.0                # the same OS1 as the Husky
-  phi_min: 0.6
+  phi_min: 0.35                # as the ground robot: a third of the frustum unknown (planner_tuning.md)
 deployment:
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0

@@ -9,6 +9,7 @@ max_grid_age_s: 5.0            # the elevation node publishes at 2 Hz
 body_above_base_m: 0.6         # base_link on the floor; the root is the body centre (= local_graph node_height_m)
 waypoint_lookahead_m: 2.0      # about two Husky lengths: smooth for a pure-pursuit follower
 handoff_enabled: true
+handoff_distance_m: 1.5        # hand off within this of the zone: the drone rides there first
 handoff:
   service: /aerial/handoff_graph
   initial_backoff_s: 0.5

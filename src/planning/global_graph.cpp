@@ -110,13 +110,24 @@ IndexedGraph GlobalGraph::graph() const {
 std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w_length,
                                                      std::vector<NodeId>* node_ids,
                                                      const GoalCommitment& commitment) const {
-  const auto start = nearestTrajectoryNode(from);
-  if (!start || frontiers_.empty()) return std::nullopt;
-  const IndexedGraph g = graph();
-  const ShortestPathTree tree = shortestPaths(g.graph, *start);
+  const auto nearest = nearestTrajectoryNode(from);
+  if (!nearest || frontiers_.empty()) return std::nullopt;
+  IndexedGraph g = graph();
+  // The robot joins every trajectory node about as near as the nearest one, so the way out does
+  // not first go back to whichever node happens to be nearest (which changes as it moves).
+  const double join_m = (trajectory_[*nearest].position - from).norm() +
+                        2.0 * config_.trajectory_spacing_m;
+  const std::size_t frontier_end = g.nodes.size();
+  GraphNode start;
+  start.position = from;
+  const std::size_t s = g.addNode(start);
+  for (std::size_t i = 0; i < trajectory_.size(); ++i) {
+    if ((trajectory_[i].position - from).norm() <= join_m) g.addEdge(s, i);
+  }
+  const ShortestPathTree tree = shortestPaths(g.graph, s);
   std::optional<std::size_t> best;
   double best_u = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = trajectory_.size(); i < g.nodes.size(); ++i) {
+  for (std::size_t i = trajectory_.size(); i < frontier_end; ++i) {
     if (!tree.reachable(i)) continue;
     const double u = g.nodes[i].volumetric_gain - w_length * tree.distance[i] +
                      commitment.bonusFor(g.nodes[i].position);
@@ -126,11 +137,11 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
     }
   }
   if (!best) return std::nullopt;
-  Path3d path{from};
+  Path3d path;
   if (node_ids) node_ids->clear();
   for (std::size_t v : tree.pathTo(*best)) {
     path.push_back(g.nodes[v].position);
-    if (node_ids) node_ids->push_back(g.nodes[v].id);
+    if (node_ids && v != s) node_ids->push_back(g.nodes[v].id);
   }
   return path;
 }

@@ -28,6 +28,7 @@ void GraphPlannerNode::Config::validate() const {
   check(max_grid_age_s, GT, 0.0, "max_grid_age_s");
   checkInRange(body_above_base_m, -5.0, 5.0, "body_above_base_m");
   check(waypoint_lookahead_m, GT, 0.0, "waypoint_lookahead_m");
+  check(handoff_distance_m, GT, 0.0, "handoff_distance_m");
   check(diagnostics_rate_hz, GT, 0.0, "diagnostics_rate_hz");
 }
 
@@ -42,6 +43,7 @@ GraphPlannerNode::GraphPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       .optional("body_above_base_m", &config_.body_above_base_m)
       .optional("waypoint_lookahead_m", &config_.waypoint_lookahead_m)
       .optional("handoff_enabled", &config_.handoff_enabled)
+      .optional("handoff_distance_m", &config_.handoff_distance_m)
       .optional("diagnostics_rate_hz", &config_.diagnostics_rate_hz);
   GraphPlannerParams planner_params;
   readPlannerParams(&params, &planner_params);
@@ -203,7 +205,7 @@ void GraphPlannerNode::planCycle() {
   ++cycles_;
   status_ = plannerStatusName(result.status);
   publish(result, now);
-  maybeHandoff(result, now);
+  maybeHandoff(result, *pose, now);
 }
 
 void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
@@ -289,9 +291,16 @@ void GraphPlannerNode::publishPath(const std::vector<Vec3d>& path, const ros::Ti
   waypoint_pub_.publish(msg.poses[std::min(k, path.size() - 1)]);
 }
 
-void GraphPlannerNode::maybeHandoff(const PlanResult& r, const ros::Time& stamp) {
+void GraphPlannerNode::maybeHandoff(const PlanResult& r, const PlanarPose& robot,
+                                    const ros::Time& stamp) {
   if (!handoff_ || !r.deployment) return;
   if (handed_off_zone_ && *handed_off_zone_ == r.deployment->id) return;
+  // The robot drives the drone to the zone first (the published path ends there).
+  const double to_zone = (r.deployment->position - robot.position).head<2>().norm();
+  if (to_zone > config_.handoff_distance_m) {
+    status_ = "deployment: driving to the zone";
+    return;
+  }
   const auto unified = planner_->unifiedGraph(r, Header{config_.map_frame, stamp.toNSec()});
   if (!unified) return;
   HandoffRequest request{HandoffId(next_handoff_id_), *unified, *r.deployment};

@@ -123,18 +123,15 @@ TsdfIntegrationStats ProjectiveTsdfIntegrator::integrate(const Transform& T_W_S,
           if (tiles.query(r0, r1, c0, c1, g.width) < d - rho) continue;
         }
         const Vec3i bi(bx, by, bz);
-        const bool existed = layer_->block(bi) != nullptr;
-        Block& block = layer_->allocateBlock(bi);
-        const std::size_t updates = integrateBlock(&block, T_S_W, image);
+        Block* block = layer_->block(bi);
+        const bool existed = block != nullptr;
+        const std::size_t updates = integrateBlock(bi, &block, T_S_W, image);
         ++stats.blocks_projected;
-        if (updates == 0 && !existed) {
-          layer_->removeBlock(bi);
-          continue;
-        }
+        if (block == nullptr) continue;  // new and not updated: never allocated
         stats.blocks_allocated += !existed;
         ++stats.blocks_touched;
         stats.voxel_updates += updates;
-        if (updates > 0) block.setChanged(true);
+        if (updates > 0) block->setChanged(true);
       }
     }
   }
@@ -164,12 +161,14 @@ void ProjectiveTsdfIntegrator::packPixels(const RangeImage& image, const Eigen::
   }
 }
 
-std::size_t ProjectiveTsdfIntegrator::integrateBlock(Block* block, const Transform& T_S_W,
+std::size_t ProjectiveTsdfIntegrator::integrateBlock(const Vec3i& index, Block** block,
+                                                     const Transform& T_S_W,
                                                      const RangeImage& image) const {
   constexpr int kMaxN = 16;
-  const int n = block->voxelsPerSide();
+  const int n = layer_->voxelsPerSide();
   const double vs = layer_->voxelSize();
-  const Vec3d corner_W = block->index().cast<double>() * (vs * n);
+  const Vec3d corner_W = index.cast<double>() * (vs * n);
+  TsdfVoxel* voxels = *block ? (*block)->data() : nullptr;
   const Vec3f p0 = (T_S_W * (corner_W.array() + 0.5 * vs).matrix()).cast<float>();
   const Eigen::Matrix3f R = (T_S_W.linear() * vs).cast<float>();
   const Eigen::Matrix3f R_W_S = T_S_W.linear().transpose().cast<float>();
@@ -222,7 +221,11 @@ std::size_t ProjectiveTsdfIntegrator::integrateBlock(Block* block, const Transfo
           if (along > px.range_m) continue;
           sdf = trunc_;
         }
-        updateVoxel(&block->voxel(linear), sdf, w,
+        if (voxels == nullptr) {
+          *block = &layer_->allocateBlock(index);
+          voxels = (*block)->data();
+        }
+        updateVoxel(voxels + linear, sdf, w,
                     px.kind == RangeImage::kHit ? px.traversability : kUnknownF);
         ++updates;
       }

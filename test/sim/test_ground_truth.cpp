@@ -106,6 +106,19 @@ TEST(Reachability, StopsAtTheStairsAndThePitOfStairsGallery) {
 
 TEST(Reachability, CoversEveryBranchOfTunnelJunction) { expectCheckpoints("tunnel_junction"); }
 
+// The short-mission rostest's world: the only deployment boundary is the stairs' foot.
+TEST(Reachability, StopsAtTheStairsOfStairsShort) {
+  expectCheckpoints("stairs_short");
+  const World w = loadShipped("stairs_short");
+  const ReachabilityMap m =
+      Reachability(RobotModel::husky().reachabilityConfig()).compute(w, w.info().start_W);
+  ASSERT_FALSE(m.deployment_boundary_W.empty());
+  for (const Vec3d& p : m.deployment_boundary_W) {
+    EXPECT_GT(p.x(), 10.0) << p.transpose();
+    EXPECT_LT(p.x(), 12.0) << p.transpose();
+  }
+}
+
 TEST(Reachability, RespectsTheSlopeLimitInMixedTerrain) { expectCheckpoints("mixed_terrain"); }
 
 TEST(Reachability, UndrivableStartIsReported) {

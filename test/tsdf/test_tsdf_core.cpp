@@ -198,11 +198,11 @@ TEST(TsdfIntegrator, RaysWithoutReturnClearUpToTheClearingRange) {
   EXPECT_EQ(no_clear.clearCount() + no_clear.hitCount(), 0u);
 }
 
-Layer mappedCylinder(double voxel = 0.1) {
+Layer mappedCylinder(double voxel = 0.1, int voxels_per_side = 8) {
   test::CylinderOnPlane world;
   world.center = Vec2d(3.0, 0.0);
   world.radius = 0.6;
-  Layer layer(Layer::Config{voxel, 8});
+  Layer layer(Layer::Config{voxel, voxels_per_side});
   auto integrator = makeTsdfIntegrator(integratorConfig(), &layer);
   test::LidarModel lidar;
   lidar.rows = 32;
@@ -285,6 +285,66 @@ TEST(MapQueries, FrustumCountsEqualBruteForceVisibility) {
   EXPECT_EQ(fast.occupied, brute.occupied);
   EXPECT_GT(fast.free, 100u);
   EXPECT_GT(fast.occupied, 10u);
+}
+
+/// The frustum count by definition, one sample at a time: sample k of a ray is the voxel
+/// floor(o / s_v + k · (R·d) · (subsample / s_v)), the same arithmetic the query uses, and a ray
+/// stops after its first occupied sample.
+FrustumCounts referenceFrustum(const MapQueries& q, const Transform& T, const FrustumConfig& f) {
+  const Layer& layer = q.layer();
+  const double inv_vs = 1.0 / layer.voxelSize();
+  const Vec3d o = T.translation() * inv_vs;
+  const int steps = static_cast<int>(std::floor(f.max_range_m / f.subsample_m + 1e-9));
+  FrustumCounts c;
+  for (const Vec3d& d : MapQueries::frustumDirections(f)) {
+    const Vec3d s = (T.linear() * d) * (f.subsample_m * inv_vs);
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3d p(o.x() + k * s.x(), o.y() + k * s.y(), o.z() + k * s.z());
+      const Vec3i g(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())),
+                    static_cast<int>(std::floor(p.z())));
+      const VoxelState st = q.state(layer.voxel(g));
+      ++(st == VoxelState::kOccupied ? c.occupied : (st == VoxelState::kFree ? c.free : c.unknown));
+      if (st == VoxelState::kOccupied) break;
+    }
+  }
+  return c;
+}
+
+// Random poses (inside, at the edge of and far from the mapped volume) and frustum shapes, for
+// 8³ and 16³ blocks. Frusta with many samples per block box take the dense block grid (and its
+// AVX2 index loop where the CPU has it); sparse ones (long range, coarse sub-sampling) take the
+// hashed block cache: both must count exactly what the per-sample definition counts.
+TEST(MapQueries, FrustumCountsEqualAPerSampleReferenceOnRandomPosesAndShapes) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-3.0, 9.0), uy(-4.0, 4.0), uz(-0.5, 2.5),
+      uyaw(-M_PI, M_PI), unit(0.0, 1.0);
+  std::size_t cases = 0, occupied = 0, free = 0;
+  for (const auto& [voxel, n] : {std::pair<double, int>{0.1, 8}, {0.2, 8}, {0.1, 16}}) {
+    const Layer layer = mappedCylinder(voxel, n);
+    MapQueries q(layer, MapQueries::Config{});
+    for (int i = 0; i < 60; ++i) {
+      FrustumConfig f;
+      f.horizontal_fov_rad = 0.2 + 6.0 * unit(rng);
+      f.vertical_fov_rad = 0.2 + 2.5 * unit(rng);
+      f.max_range_m = 1.0 + 11.0 * unit(rng);
+      // Mostly fine sub-sampling (the dense grid); every fourth coarse (the hashed cache).
+      f.subsample_m =
+          f.max_range_m * (i % 4 == 3 ? 0.2 + 0.3 * unit(rng) : 0.03 + 0.05 * unit(rng));
+      const double far = i % 10 == 9 ? 1e3 : 0.0;  // no block in reach
+      const Transform T = makeTransformXyzYaw(ux(rng) + far, uy(rng), uz(rng), uyaw(rng));
+      const FrustumCounts fast = q.frustum(T, f);
+      const FrustumCounts ref = referenceFrustum(q, T, f);
+      ASSERT_EQ(fast.unknown, ref.unknown) << "case " << i << " voxel " << voxel << " n " << n;
+      ASSERT_EQ(fast.free, ref.free) << "case " << i << " voxel " << voxel << " n " << n;
+      ASSERT_EQ(fast.occupied, ref.occupied) << "case " << i << " voxel " << voxel << " n " << n;
+      ++cases;
+      occupied += ref.occupied;
+      free += ref.free;
+    }
+  }
+  EXPECT_EQ(cases, 180u);
+  EXPECT_GT(occupied, 1000u);  // the cases see the map, not only unknown space
+  EXPECT_GT(free, 10000u);
 }
 
 TEST(MapQueries, CapsuleCollisionAndPointQueries) {

@@ -43,6 +43,9 @@ class GraphPlannerNode {
     double max_grid_age_s = 5.0;  //!< ground: a traversability grid older than this is stale [s]
     double waypoint_lookahead_m = 2.0;  //!< way_point: this far along the planned path [m], > 0
     bool handoff_enabled = true;        //!< ground: call the aerial robot on a deployment zone
+    //! ground: hand off once the robot is this close to the zone (horizontally) [m], > 0: the
+    //! drone rides to the zone and takes off there
+    double handoff_distance_m = 1.5;
     double diagnostics_rate_hz = 1.0;   //!< [Hz], > 0
     void validate() const;
   };
@@ -57,7 +60,7 @@ class GraphPlannerNode {
   std::optional<PlanarPose> robotPose(const ros::Time& now);
   void publish(const PlanResult& result, const ros::Time& stamp);
   void publishPath(const std::vector<Vec3d>& path, const ros::Time& stamp);
-  void maybeHandoff(const PlanResult& result, const ros::Time& stamp);
+  void maybeHandoff(const PlanResult& result, const PlanarPose& robot, const ros::Time& stamp);
   void publishDiagnostics();
 
   Config config_;

@@ -108,7 +108,10 @@ class ProjectiveTsdfIntegrator : public TsdfIntegrator {
     std::uint32_t kind = 0;
   };
   void packPixels(const RangeImage& image, const Eigen::Matrix3f& R_W_S);
-  std::size_t integrateBlock(Block* block, const Transform& T_S_W, const RangeImage& image) const;
+  /// Updates the voxels of the block at `index`; *block may be nullptr (not allocated): the block
+  /// is then allocated at its first voxel update, so a block no ray updates is never allocated.
+  std::size_t integrateBlock(const Vec3i& index, Block** block, const Transform& T_S_W,
+                             const RangeImage& image) const;
   /// For a voxel whose centre's pixel has no ray (between sparse rays, at the edge of the field of
   /// view): the pixel of the ray that crosses the voxel's cube nearest to its centre, as a
   /// voxel-wise ray caster would see it, and the centre's distance along that ray; nullptr when

@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Checks the evaluator's report of the short mission (short_mission.test): the deployment zone
+at the stairs' foot, one accepted handoff of a graph far smaller than the map, the Husky never
+stuck, and the drone exploring the stairwell and gallery beyond the barrier."""
+import json
+import os
+import time
+import unittest
+
+import rospy
+import rostest
+
+
+class ShortMission(unittest.TestCase):
+    def load_metrics(self):
+        report = rospy.get_param("~report_dir")
+        path = os.path.join(report, "metrics.json")
+        deadline = time.time() + rospy.get_param("~timeout_s", 840.0)
+        while time.time() < deadline and not rospy.is_shutdown():
+            # report.md is written after metrics.json: both there means the report is complete.
+            if os.path.exists(path) and os.path.exists(os.path.join(report, "report.md")):
+                with open(path) as f:
+                    return json.load(f)
+            time.sleep(1.0)
+        self.fail("no report in %s within the time limit" % report)
+
+    def test_deploys_at_the_stairs_and_the_drone_explores_beyond(self):
+        m = self.load_metrics()
+        d, h, c = m["deployment"], m["handoff"], m["coverage"]
+        summary = json.dumps({"deployment": d, "handoff": h, "coverage": c, "ground": m["ground"],
+                              "realtime_factor": m["realtime_factor"]}, indent=1)
+        rospy.loginfo("short mission metrics: %s", summary)
+        self.assertTrue(d["declared"], summary)
+        self.assertLessEqual(d["distance_to_barrier_m"], 2.0, summary)
+        self.assertTrue(h["accepted"], summary)
+        self.assertLessEqual(h["payload_to_map_ratio"], 0.02, summary)
+        self.assertFalse(m["ground"]["stuck"], summary)
+        # The drone flies for about two minutes: most of the stairwell and the gallery.
+        self.assertGreaterEqual(c["deployment_region_fraction"], 0.5, summary)
+        self.assertGreater(c["combined_m3"], c["ground_m3"], summary)
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_short_mission")
+    rostest.rosrun("marsupial_explorer", "short_mission", ShortMission)
