@@ -21,7 +21,7 @@ local_graph:
   half_extent_xy_m: 10.0       # the 20 m box of the paper's experiments
   max_nodes: 600
   node_height_m: 0.6           # body centre above the terrain (Husky 0.39 m tall + clearance)
-  collision_radius_m: 0.3
+  collision_radius_m: 0.45     # the Husky half-width 0.335 + margin (mission_sim keeps a 0.385 m disc clear)
 gain:
   range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
   phi_min: 0.35                # frontier: about a third of the frustum unknown (planner_tuning.md)

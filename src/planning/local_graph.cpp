@@ -61,6 +61,21 @@ bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b,
   return volume.isSegmentFree(a, b, config_.collision_radius_m);
 }
 
+bool LocalGraphBuilder::rootEdgeAllowed(const Vec3d& root, const Vec3d& b,
+                                        const VolumetricMap& volume) const {
+  if (edgeAllowed(root, b, volume)) return true;
+  const double r = config_.collision_radius_m;
+  // The root is clear: the edge itself collides. Otherwise (the robot was pushed or turned into a
+  // tight spot) an edge that is clear once the robot is one radius out of it is a way out; without
+  // it the graph has no edge at the root and the robot never moves again.
+  if (volume.isSegmentFree(root, root, r)) return false;
+  const Vec3d d = b - root;
+  const double len = d.norm();
+  if (!(len > r)) return false;
+  const Vec3d out = root + d * (r / len);
+  return volume.isSegmentFree(root, out, 0.5 * r) && edgeAllowed(out, b, volume);
+}
+
 IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap* terrain,
                                       const VolumetricMap& volume, std::uint64_t* next_id) {
   if (config_.mode == PlannerMode::kGround && terrain == nullptr) {
@@ -129,7 +144,10 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
       const std::uint64_t pair =
           (static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j);
       if (!tried.insert(pair).second) continue;
-      if (edgeAllowed(positions[i], positions[j], volume)) g.addEdge(i, j);
+      const bool allowed = i == 0   ? rootEdgeAllowed(positions[0], positions[j], volume)
+                           : j == 0 ? rootEdgeAllowed(positions[0], positions[i], volume)
+                                    : edgeAllowed(positions[i], positions[j], volume);
+      if (allowed) g.addEdge(i, j);
     }
   }
   return g;

@@ -99,6 +99,28 @@ TEST(HierarchicalPlanner, WaterRouteLosesToTheDryRouteOfEqualLength) {
   EXPECT_LT(best_wet, best_dry);
 }
 
+// A robot that stands closer to the wall than the collision radius (its controller cut a corner)
+// still gets edges out of its tight spot, so it is not stuck for good.
+TEST(HierarchicalPlanner, ARobotCloserToTheWallThanTheRadiusCanStillLeave) {
+  CorridorWorld w;
+  w.corridors = {Box2{-2, 20, -1.5, 1.5}};
+  HierarchicalPlannerConfig c = groundConfig(5);
+  c.local_graph.collision_radius_m = 0.45;
+  const PlanarPose tight{Vec3d(0, 1.2, 0.1), 0.0};  // 0.3 m from the wall at y = 1.5
+  ASSERT_FALSE(w.isSegmentFree(Vec3d(0, 1.2, 0.7), Vec3d(0, 1.2, 0.7), 0.45));
+  HierarchicalPlanner planner(c);
+  const PlanResult r = planner.plan(tight, &w, w);
+  ASSERT_EQ(r.decision.decision, Decision::kExplore) << r.decision.reason;
+  const auto& path = r.paths[r.decision.path_index].positions;
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_GT(path.back().x(), 2.0);  // down the corridor
+  // Beyond its first radius the way out keeps the full radius.
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if ((path[k - 1] - path[0]).norm() < 0.45) continue;  // within the first radius
+    EXPECT_TRUE(w.isSegmentFree(path[k - 1], path[k], 0.45)) << k;
+  }
+}
+
 TEST(HierarchicalPlanner, AerialModeNeedsNoTerrainAndNeverDeploys) {
   CorridorWorld w = junction();
   auto c = groundConfig(2);

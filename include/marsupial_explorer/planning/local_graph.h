@@ -44,6 +44,9 @@ class LocalGraphBuilder {
   const LocalGraphConfig& config() const { return config_; }
   /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad).
   bool edgeAllowed(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
+  /// An edge from the root: as edgeAllowed, but a robot that already stands closer to the rock
+  /// than the collision radius may still leave (its first radius checked at half the radius).
+  bool rootEdgeAllowed(const Vec3d& root, const Vec3d& b, const VolumetricMap& volume) const;
 
  private:
   bool sample(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume,
