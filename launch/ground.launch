@@ -75,11 +75,12 @@
       <param name="sensor_frame" value="ground/lidar"/>
       <param name="use_traversability" value="true"/>
       <!-- The LiDAR never sees the ground within ~1.7 m of the Husky: unknown voxels in a 1.5 m
-           cylinder above the base count as free (observed ones stay as seen; unknown_clearing.h). -->
+           cylinder above the base count as free (observed ones stay as seen; unknown_clearing.h).
+           Up to 1.2 m: the planner's 0.45 m body capsule at 0.6 m reaches 1.05 m. -->
       <param name="base_frame" value="ground/base_link"/>
       <param name="clear_unknown/radius_m" value="1.5"/>
       <param name="clear_unknown/z_min_m" value="0.1"/>
-      <param name="clear_unknown/z_max_m" value="1.0"/>
+      <param name="clear_unknown/z_max_m" value="1.2"/>
     </node>
 
     <node machine="$(arg machine)" pkg="marsupial_explorer" type="graph_planner_node"

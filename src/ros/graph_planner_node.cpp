@@ -228,6 +228,12 @@ void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
                                 ? std::min(p.size(), r.decision.barrier_index + 1)
                                 : p.size();
     path.assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(end));
+    // Handed off: the drone has taken over; the robot waits where it is (an empty path stops
+    // it) rather than creep on towards the barrier.
+    if (r.decision.decision == Decision::kDeploy && r.deployment && handed_off_zone_ &&
+        *handed_off_zone_ == r.deployment->id) {
+      path.clear();
+    }
   }
   publishPath(path, stamp);
 

@@ -75,7 +75,8 @@ void writeMetrics(const fs::path& dir, double dist, bool stuck, double beyond, d
   fs::create_directories(dir);
   std::ofstream(dir / "metrics.json") << R"({"deployment": {"declared": true, "time_s": 60,
     "distance_to_barrier_m": )" << dist
-                                      << R"(}, "coverage": {"beyond_barrier_fraction": )" << beyond
+                                      << R"(}, "coverage": {"deployment_region_fraction": )" << beyond
+                                      << R"(, "beyond_barrier_fraction": )" << 0.5 * beyond
                                       << R"(, "combined_to_ground_ratio": )" << ratio
                                       << R"(}, "handoff": {"payload_to_map_ratio": 0.004},
     "ground": {"stuck": )" << (stuck ? "true" : "false")
@@ -88,7 +89,8 @@ TEST(MissionSeeds, TabulatesAndChecksTheTargets) {
   writeMetrics(dir / "seed_2", 0.9, false, 0.91, 1.6);
   Result r = run("mission_seeds", "--tabulate --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(has(r, "| 2 | yes | 0.90 | 60 | no | 91.0 % | 1.60 | 0.400 % | 1.10 |")) << r.output;
+  EXPECT_TRUE(has(r, "| 2 | yes | 0.90 | 60 | no | 91.0 % | 45.5 % | 1.60 | 0.400 % | 1.10 |"))
+      << r.output;
   EXPECT_TRUE(fs::exists(dir / "summary.md"));
   writeMetrics(dir / "seed_3", 3.5, true, 0.5, 1.2);
   r = run("mission_seeds", "--tabulate --out " + dir.string());
