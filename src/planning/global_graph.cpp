@@ -115,8 +115,8 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
   IndexedGraph g = graph();
   // The robot joins every trajectory node about as near as the nearest one, so the way out does
   // not first go back to whichever node happens to be nearest (which changes as it moves).
-  const double join_m = (trajectory_[*nearest].position - from).norm() +
-                        2.0 * config_.trajectory_spacing_m;
+  const double join_m =
+      (trajectory_[*nearest].position - from).norm() + 2.0 * config_.trajectory_spacing_m;
   const std::size_t frontier_end = g.nodes.size();
   GraphNode start;
   start.position = from;

@@ -24,7 +24,9 @@ namespace {
 
 // A message stamped 0 (a publisher that left the header empty) counts at its arrival: a zero
 // stamp would otherwise set the mission's start to t = 0 and every relative time with it.
-double stampOrNow(const ros::Time& stamp) { return (stamp.isZero() ? ros::Time::now() : stamp).toSec(); }
+double stampOrNow(const ros::Time& stamp) {
+  return (stamp.isZero() ? ros::Time::now() : stamp).toSec();
+}
 
 std::string valueOf(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
   for (const auto& kv : s.values) {

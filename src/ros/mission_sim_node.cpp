@@ -153,8 +153,7 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
     a_path_sub_ =
         nh.subscribe("/aerial/planned_path", 2, &MissionSimNode::aerialPathCallback, this);
   } else {
-    a_wp_sub_ =
-        nh.subscribe("/aerial/way_point", 2, &MissionSimNode::aerialWaypointCallback, this);
+    a_wp_sub_ = nh.subscribe("/aerial/way_point", 2, &MissionSimNode::aerialWaypointCallback, this);
   }
   // graph_handoff_node publishes unified_graph (latched) only when it accepted a handoff.
   unified_sub_ =
@@ -405,7 +404,8 @@ bool MissionSimNode::pathToWorld(const nav_msgs::Path& msg, bool aerial,
   for (const auto& ps : msg.poses) {
     Vec3d p_W;
     const auto& q = ps.pose.position;
-    const std::string& frame = ps.header.frame_id.empty() ? msg.header.frame_id : ps.header.frame_id;
+    const std::string& frame =
+        ps.header.frame_id.empty() ? msg.header.frame_id : ps.header.frame_id;
     if (!toWorld(frame, Vec3d(q.x, q.y, q.z), aerial, &p_W)) return false;
     path_W->push_back(p_W);
   }

@@ -73,14 +73,14 @@ TEST(Demo, BadArgumentsAreRefusedWithAReason) {
 
 void writeMetrics(const fs::path& dir, double dist, bool stuck, double beyond, double ratio) {
   fs::create_directories(dir);
-  std::ofstream(dir / "metrics.json") << R"({"deployment": {"declared": true, "time_s": 60,
-    "distance_to_barrier_m": )" << dist
-                                      << R"(}, "coverage": {"deployment_region_fraction": )" << beyond
-                                      << R"(, "beyond_barrier_fraction": )" << 0.5 * beyond
-                                      << R"(, "combined_to_ground_ratio": )" << ratio
-                                      << R"(}, "handoff": {"payload_to_map_ratio": 0.004},
-    "ground": {"stuck": )" << (stuck ? "true" : "false")
-                                      << R"(}, "realtime_factor": 1.1})";
+  std::ofstream(dir / "metrics.json")
+      << R"({"deployment": {"declared": true, "time_s": 60,
+    "distance_to_barrier_m": )"
+      << dist << R"(}, "coverage": {"deployment_region_fraction": )" << beyond
+      << R"(, "beyond_barrier_fraction": )" << 0.5 * beyond << R"(, "combined_to_ground_ratio": )"
+      << ratio << R"(}, "handoff": {"payload_to_map_ratio": 0.004},
+    "ground": {"stuck": )"
+      << (stuck ? "true" : "false") << R"(}, "realtime_factor": 1.1})";
 }
 
 TEST(MissionSeeds, TabulatesAndChecksTheTargets) {

@@ -46,7 +46,7 @@ class GraphPlannerNode {
     //! ground: hand off once the robot is this close to the zone (horizontally) [m], > 0: the
     //! drone rides to the zone and takes off there
     double handoff_distance_m = 1.5;
-    double diagnostics_rate_hz = 1.0;   //!< [Hz], > 0
+    double diagnostics_rate_hz = 1.0;  //!< [Hz], > 0
     void validate() const;
   };
 
