@@ -228,13 +228,10 @@ void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
                                 ? std::min(p.size(), r.decision.barrier_index + 1)
                                 : p.size();
     path.assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(end));
-    // Handed off: the drone has taken over; the robot waits where it is (an empty path stops
-    // it) rather than creep on towards the barrier.
-    if (r.decision.decision == Decision::kDeploy && r.deployment && handed_off_zone_ &&
-        *handed_off_zone_ == r.deployment->id) {
-      path.clear();
-    }
   }
+  // Handed off: the drone has taken over the mission; the carrier holds where it is (an empty
+  // path stops it) instead of driving on to the barrier or repositioning.
+  if (handed_off_zone_) path.clear();
   publishPath(path, stamp);
 
   visualization_msgs::MarkerArray markers = toMarkers(local, marker_config_);
@@ -299,8 +296,8 @@ void GraphPlannerNode::publishPath(const std::vector<Vec3d>& path, const ros::Ti
 
 void GraphPlannerNode::maybeHandoff(const PlanResult& r, const PlanarPose& robot,
                                     const ros::Time& stamp) {
-  if (!handoff_ || !r.deployment) return;
-  if (handed_off_zone_ && *handed_off_zone_ == r.deployment->id) return;
+  // One drone, one handoff: a later zone (the decision flickered) is not handed off again.
+  if (!handoff_ || !r.deployment || handed_off_zone_) return;
   // The robot drives the drone to the zone first (the published path ends there).
   const double to_zone = (r.deployment->position - robot.position).head<2>().norm();
   if (to_zone > config_.handoff_distance_m) {
