@@ -29,6 +29,12 @@ double runUntil(AerialDriver* d, AerialState s, double t_max, const Transform& T
   return t;
 }
 
+/// Launches a mounted drone and steps it until it flies at its cruise height.
+void takeOff(AerialDriver* d, const Transform& T_W_G) {
+  d->launch();
+  runUntil(d, AerialState::kFlying, 20.0, T_W_G);
+}
+
 TEST(AerialDriver, RidesOnTheGroundRobotUntilLaunched) {
   const World w = corridor();
   AerialDriverConfig c;
@@ -62,8 +68,7 @@ TEST(AerialDriver, RespectsTheSpeedLimitAndReachesItsWayPoint) {
   c.max_speed_mps = 0.8;
   const Transform T = makeTransformXyzYaw(2, 0, 0, 0);
   AerialDriver d(w, c, T);
-  d.launch();
-  runUntil(&d, AerialState::kFlying, 20.0, T);
+  takeOff(&d, T);
   d.setWaypoint(Vec3d(25, 1.0, 1.8));
   double max_speed = 0, max_vz = 0, max_accel = 0;
   Vec3d v_prev = d.velocity();
@@ -98,8 +103,7 @@ TEST(AerialDriver, FollowsAPathAroundABendThatAWayPointWouldCut) {
   const Vec3d end(10, 8, 1.2);
   auto fly = [&](bool as_path, double* max_off_path) {
     AerialDriver d(w, c, T);
-    d.launch();
-    runUntil(&d, AerialState::kFlying, 20.0, T);
+    takeOff(&d, T);
     if (as_path) {
       d.setPath({d.pose().translation(), Vec3d(10, 0, 1.2), end});
     } else {
@@ -134,8 +138,7 @@ TEST(AerialDriver, NeverComesCloserToTheRockThanRadiusPlusMargin) {
   AerialDriverConfig c;
   const Transform T = makeTransformXyzYaw(5, 0, 0, 0);
   AerialDriver d(w, c, T);
-  d.launch();
-  runUntil(&d, AerialState::kFlying, 20.0, T);
+  takeOff(&d, T);
   d.setWaypoint(Vec3d(8, 6, 1.2));  // in the rock beyond the wall at y = 2
   for (int i = 0; i < 1000; ++i) d.step(kDt, T);
   const double need = c.radius_m + c.clearance_margin_m;
@@ -159,8 +162,7 @@ TEST(AerialDriver, SlidesAlongTheRoofWhereAStepWouldComeTooClose) {
   AerialDriverConfig c;
   const Transform T = makeTransformXyzYaw(5, 0, 0, 0);
   AerialDriver d(w, c, T);
-  d.launch();
-  runUntil(&d, AerialState::kFlying, 20.0, T);
+  takeOff(&d, T);
   d.setWaypoint(Vec3d(20, 0, 2.9));  // the roof is at 3 m: 2.65 m is the highest allowed
   for (int i = 0; i < 2000; ++i) d.step(kDt, T);
   const double need = c.radius_m + c.clearance_margin_m;
@@ -201,8 +203,7 @@ TEST(AerialDriver, FliesOverTheStairsThatStopTheHusky) {
   AerialDriverConfig c;
   const Transform T = makeTransformXyzYaw(28.8, 0, 0, 0);  // where the Husky stops
   AerialDriver d(w, c, T);
-  d.launch();
-  runUntil(&d, AerialState::kFlying, 20.0, T);
+  takeOff(&d, T);
   for (const Vec3d& wp :
        {Vec3d(32, 0, 3.0), Vec3d(34, 0, 4.0), Vec3d(40, 0, 4.2), Vec3d(47, 0, 4.2)}) {
     d.setWaypoint(wp);
