@@ -160,19 +160,19 @@ DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPat
     pending_cycles_ = 0;
     return raw;
   }
-  const std::string seen = " ('" + std::string(decisionName(raw.decision)) + "' seen " +
+  const std::string seen = "'" + std::string(decisionName(raw.decision)) + "' seen " +
                            std::to_string(pending_cycles_) + "/" +
-                           std::to_string(config_.hysteresis_cycles) + " cycles)";
+                           std::to_string(config_.hysteresis_cycles) + " cycles";
   // Not confirmed yet: keep the current decision if this cycle's paths still support it.
   DecisionResult held;
   if (tryDecision(current_, paths, &held)) {
-    held.reason += " (held; " + seen.substr(2);
+    held.reason += " (held; " + seen + ")";
     return held;
   }
   if (raw.decision == Decision::kDeploy) {  // wait, stopped, until the deployment is confirmed
     current_ = Decision::kNoPath;
     tryDecision(Decision::kNoPath, paths, &held);
-    held.reason = "waiting for a deployment to be confirmed" + seen;
+    held.reason = "waiting for a deployment to be confirmed (" + seen + ")";
     return held;
   }
   current_ = raw.decision;  // the current decision is impossible now: switch at once

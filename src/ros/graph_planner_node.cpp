@@ -300,10 +300,7 @@ void GraphPlannerNode::maybeHandoff(const PlanResult& r, const PlanarPose& robot
   if (!handoff_ || !r.deployment || handed_off_zone_) return;
   // The robot drives the drone to the zone first (the published path ends there).
   const double to_zone = (r.deployment->position - robot.position).head<2>().norm();
-  if (to_zone > config_.handoff_distance_m) {
-    status_ = "deployment: driving to the zone";
-    return;
-  }
+  if (to_zone > config_.handoff_distance_m) return;
   const auto unified = planner_->unifiedGraph(r, Header{config_.map_frame, stamp.toNSec()});
   if (!unified) return;
   HandoffRequest request{HandoffId(next_handoff_id_), *unified, *r.deployment};
