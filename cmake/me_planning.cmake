@@ -11,6 +11,7 @@ add_library(me_planning
   src/planning/local_graph.cpp
   src/planning/path_clustering.cpp
   src/planning/point_index.cpp
+  src/planning/stall_monitor.cpp
   src/planning/unified_graph.cpp
   src/planning/volumetric_gain.cpp)
 target_link_libraries(me_planning PUBLIC me_common)
@@ -23,6 +24,7 @@ me_add_gtest(test_planning
   test/planning/test_hierarchical_planner.cpp
   test/planning/test_global_graph.cpp
   test/planning/test_point_index.cpp
+  test/planning/test_stall_monitor.cpp
   LIBS me_planning)
 
 install(TARGETS me_planning

@@ -8,6 +8,8 @@ plan_rate_hz: 2.0              # as the ground planner: the drone computer is as
 transform_tolerance_s: 0.5     # LiDAR odometry at 10 Hz: five missed updates is stale
 waypoint_lookahead_m: 2.0
 handoff_enabled: false         # the aerial robot receives handoffs, it does not send them
+stall:
+  timeout_s: 0.0               # off: the drone's body sphere sees all around it, nothing hides below
 footprint_length_m: 0.5        # RobotModel::aerial(): 0.5 m diameter
 footprint_width_m: 0.5
 local_graph:

@@ -10,6 +10,10 @@ body_above_base_m: 0.6         # base_link on the floor; the root is the body ce
 waypoint_lookahead_m: 2.0      # about two Husky lengths: smooth for a pure-pursuit follower
 handoff_enabled: true
 handoff_distance_m: 1.5        # hand off within this of the zone: the drone rides there first
+stall:                         # StallMonitor: a Husky pushing against what the map missed
+  timeout_s: 6.0               # 12 cycles without 0.15 m or 0.35 rad of progress
+  keepout_ahead_m: 0.5         # keep-out on the path half a body length ahead...
+  keepout_radius_m: 0.3        # ...so the next path passes the place at a body width's distance
 handoff:
   service: /aerial/handoff_graph
   initial_backoff_s: 0.5

@@ -16,7 +16,8 @@ ground:
   max_angular_radps: 1.5
   max_linear_accel_mps2: 1.0   # full speed within 1 m
   max_angular_accel_radps2: 3.0
-  lookahead_m: 0.8             # pure-pursuit carrot: under one body length, corners stay tight
+  lookahead_m: 0.8             # pure-pursuit carrot: under one body length...
+  max_path_deviation_m: 0.1    # ...and nearer at a bend: the path is driven within 0.1 m, not cut
   goal_tolerance_m: 0.3
   turn_in_place_rad: 0.7       # 40 deg: a larger heading error turns on the spot (skid steer)
   heading_gain: 2.0

@@ -13,6 +13,9 @@ namespace {
 //! A stuck robot counts as free again once this far from where it was stopped [m].
 constexpr double kUnstuckDistanceM = 0.25;
 
+//! A path vertex counts as passed within this many max_path_deviation_m of the robot.
+constexpr double kPassedVertexDeviations = 2.0;
+
 }  // namespace
 
 void GroundDriverConfig::validate() const {
@@ -23,6 +26,7 @@ void GroundDriverConfig::validate() const {
   check(max_linear_accel_mps2, GT, 0.0, "max_linear_accel_mps2");
   check(max_angular_accel_radps2, GT, 0.0, "max_angular_accel_radps2");
   check(lookahead_m, GT, 0.0, "lookahead_m");
+  check(max_path_deviation_m, GT, 0.0, "max_path_deviation_m");
   check(goal_tolerance_m, GT, 0.0, "goal_tolerance_m");
   check(turn_in_place_rad, GT, 0.0, "turn_in_place_rad");
   check(turn_in_place_rad, LE, M_PI, "turn_in_place_rad");
@@ -66,7 +70,7 @@ void GroundDriver::setPath(const std::vector<Vec3d>& path_W) {
   }
   path_.setPath(std::move(path));
   state_ = path_.empty() ? DriveState::kIdle : DriveState::kDriving;
-  path_.advance(xy_, config_.lookahead_m);
+  path_.advance(xy_, passedRadius());
 }
 
 void GroundDriver::clearGoal() {
@@ -79,18 +83,22 @@ void GroundDriver::step(double dt) {
     throw std::invalid_argument("GroundDriver: dt must be > 0");
   double v_des = 0.0, w_des = 0.0;
   if (state_ == DriveState::kDriving) {
-    path_.advance(xy_, config_.lookahead_m);
+    path_.advance(xy_, passedRadius());
     const double to_end = path_.distanceToEnd(xy_);
     if ((path_.path().back() - xy_).norm() <= config_.goal_tolerance_m && path_.onLastSegment()) {
       state_ = DriveState::kArrived;
     } else {
-      const Vec2d d = path_.carrot(xy_, config_.lookahead_m) - xy_;
+      double carrot_m = config_.lookahead_m;
+      const Vec2d d = path_.carrotWithin(xy_, config_.lookahead_m, config_.max_path_deviation_m,
+                                         config_.max_path_deviation_m, &carrot_m) -
+                      xy_;
       const double err = wrapAngle(std::atan2(d.y(), d.x()) - yaw_);
       w_des = std::clamp(config_.heading_gain * err, -config_.max_angular_radps,
                          config_.max_angular_radps);
       if (std::abs(err) < config_.turn_in_place_rad) {
-        // Slow down for the heading error and to stop at the end of the path.
-        v_des = config_.max_linear_mps * std::cos(err);
+        // Slow down for the heading error, for a bend (the carrot came nearer: regulated pure
+        // pursuit) and to stop at the end of the path.
+        v_des = config_.max_linear_mps * std::cos(err) * (carrot_m / config_.lookahead_m);
         v_des = std::min(v_des, std::sqrt(2.0 * config_.max_linear_accel_mps2 *
                                           std::max(0.0, to_end - 0.5 * config_.goal_tolerance_m)));
       }
@@ -132,6 +140,10 @@ void GroundDriver::step(double dt) {
     if (stuck_ && (xy_ - stuck_xy_).norm() > kUnstuckDistanceM) stuck_ = false;
   }
   updatePose();
+}
+
+double GroundDriver::passedRadius() const {
+  return std::min(config_.lookahead_m, kPassedVertexDeviations * config_.max_path_deviation_m);
 }
 
 void GroundDriver::updatePose() {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -171,7 +172,10 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
 void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume,
                                             PlanResult* r) {
   global_.addRobotPosition(robot.position, &next_node_id_);
-  global_.revalidate([&](const GraphNode& n) { return gains_.gain(n.position, n.yaw, volume); });
+  global_.revalidate([&](const GraphNode& n) {
+    return insideAny(keepOuts(), n.position) ? -std::numeric_limits<double>::infinity()
+                                             : gains_.gain(n.position, n.yaw, volume);
+  });
   std::vector<GraphNode> frontiers;
   for (const auto& n : r->local.nodes) {
     if (n.is_frontier) frontiers.push_back(n);
@@ -193,6 +197,13 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Volum
       r->status = r->repositioning ? PlannerStatus::kRepositioning : PlannerStatus::kComplete;
       break;
   }
+}
+
+void HierarchicalPlanner::addKeepOut(const KeepOut& zone) {
+  std::vector<KeepOut> zones = local_builder_.keepOuts();
+  if (zones.size() >= kMaxKeepOuts) zones.erase(zones.begin());
+  zones.push_back(zone);
+  local_builder_.setKeepOuts(std::move(zones));
 }
 
 std::size_t HierarchicalPlanner::seedGlobalGraph(const NavigationGraph& unified) {

@@ -49,11 +49,16 @@ bool LocalGraphBuilder::sample(const PlanarPose& robot, const TerrainMap* terrai
   } else {
     *out = p;
   }
-  return volume.isFree(*out, config_.collision_radius_m);
+  return !insideAny(keep_outs_, *out) && volume.isFree(*out, config_.collision_radius_m);
 }
 
 bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b,
                                     const VolumetricMap& volume) const {
+  return !crossesAny(keep_outs_, a, b) && edgeClear(a, b, volume);
+}
+
+bool LocalGraphBuilder::edgeClear(const Vec3d& a, const Vec3d& b,
+                                  const VolumetricMap& volume) const {
   if (config_.mode == PlannerMode::kGround) {
     const double run = (b - a).head<2>().norm();
     if (std::atan2(std::abs(b.z() - a.z()), run) > config_.max_edge_slope_rad) return false;
@@ -63,7 +68,11 @@ bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b,
 
 bool LocalGraphBuilder::rootEdgeAllowed(const Vec3d& root, const Vec3d& b,
                                         const VolumetricMap& volume) const {
-  if (edgeAllowed(root, b, volume)) return true;
+  // A keep-out the robot already stands in does not hold it there; the others do.
+  for (const KeepOut& k : keep_outs_) {
+    if (!k.contains(root) && k.intersects(root, b)) return false;
+  }
+  if (edgeClear(root, b, volume)) return true;
   const double r = config_.collision_radius_m;
   // The root is clear: the edge itself collides. Otherwise (the robot was pushed or turned into a
   // tight spot) an edge that is clear once the robot is one radius out of it is a way out; without
@@ -73,7 +82,7 @@ bool LocalGraphBuilder::rootEdgeAllowed(const Vec3d& root, const Vec3d& b,
   const double len = d.norm();
   if (!(len > r)) return false;
   const Vec3d out = root + d * (r / len);
-  return volume.isSegmentFree(root, out, 0.5 * r) && edgeAllowed(out, b, volume);
+  return volume.isSegmentFree(root, out, 0.5 * r) && edgeClear(out, b, volume);
 }
 
 IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap* terrain,

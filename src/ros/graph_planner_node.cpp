@@ -52,11 +52,20 @@ GraphPlannerNode::GraphPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       .optional("handoff/initial_backoff_s", &handoff.initial_backoff_s)
       .optional("handoff/max_backoff_s", &handoff.max_backoff_s)
       .optional("handoff/max_attempts", &handoff.max_attempts);
+  StallMonitorConfig stall;
+  params.optional("stall/timeout_s", &stall.timeout_s)
+      .optional("stall/min_progress_m", &stall.min_progress_m)
+      .optional("stall/min_turn_rad", &stall.min_turn_rad)
+      .optional("stall/min_path_m", &stall.min_path_m)
+      .optional("stall/keepout_ahead_m", &stall.keepout_ahead_m)
+      .optional("stall/keepout_radius_m", &stall.keepout_radius_m)
+      .optional("stall/keepout_half_height_m", &stall.keepout_half_height_m);
   config_.validate();
   planner_params.validate();
   handoff.validate();
   params.warnUnknown();
 
+  stall_ = std::make_unique<StallMonitor>(stall);
   mode_ = planner_params.planner.mode;
   planner_ = std::make_unique<HierarchicalPlanner>(planner_params.planner);
   mirror_ = std::make_unique<TsdfMirror>(planner_params.layer);
@@ -204,11 +213,28 @@ void GraphPlannerNode::planCycle() {
   last_timing_ = result.timing;
   ++cycles_;
   status_ = plannerStatusName(result.status);
-  publish(result, now);
+  const std::vector<Vec3d> path = publish(result, now);
+  checkStall(result, *pose, path, now);
   maybeHandoff(result, *pose, now);
 }
 
-void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
+void GraphPlannerNode::checkStall(const PlanResult& r, const PlanarPose& robot,
+                                  const std::vector<Vec3d>& path, const ros::Time& now) {
+  // Only a robot sent to explore or reposition is expected to move: on the way to a deployment
+  // zone it stops at the barrier by design.
+  const bool moving =
+      r.status == PlannerStatus::kExploring || r.status == PlannerStatus::kRepositioning;
+  const auto zone = stall_->update(now.toSec(), robot, moving ? path : std::vector<Vec3d>());
+  if (!zone) return;
+  planner_->addKeepOut(*zone);
+  ROS_WARN(
+      "the robot has not moved for %.1f s along its path: keeping out of (%.2f, %.2f) "
+      "within %.2f m from now on (%zu keep-outs)",
+      stall_->config().timeout_s, zone->center_W.x(), zone->center_W.y(), zone->radius_m,
+      planner_->keepOuts().size());
+}
+
+std::vector<Vec3d> GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
   const Header header{config_.map_frame, stamp.toNSec()};
   const NavigationGraph local = r.local.toNavigationGraph(GraphLevel::kLocal, header);
   const NavigationGraph candidate = r.candidate.toNavigationGraph(GraphLevel::kCandidate, header);
@@ -255,10 +281,28 @@ void GraphPlannerNode::publish(const PlanResult& r, const ros::Time& stamp) {
     m.color.a = 0.7f;
     markers.markers.push_back(m);
   }
+  for (const KeepOut& k : planner_->keepOuts()) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = config_.map_frame;
+    m.header.stamp = stamp;
+    m.ns = "keep_outs";
+    m.id = static_cast<int>(markers.markers.size());
+    m.type = visualization_msgs::Marker::CYLINDER;
+    m.pose.position.x = k.center_W.x();
+    m.pose.position.y = k.center_W.y();
+    m.pose.position.z = k.center_W.z();
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = 2.0 * k.radius_m;
+    m.scale.z = 2.0 * k.half_height_m;
+    m.color.r = 0.9f;
+    m.color.a = 0.4f;
+    markers.markers.push_back(m);
+  }
   markers_pub_.publish(markers);
   std_msgs::String status;
   status.data = status_;
   status_pub_.publish(status);
+  return path;
 }
 
 void GraphPlannerNode::publishPath(const std::vector<Vec3d>& path, const ros::Time& stamp) {
@@ -327,6 +371,8 @@ void GraphPlannerNode::publishDiagnostics() {
   s.message = status_;
   auto add = [&s](const std::string& key, const std::string& value) { addValue(&s, key, value); };
   add("cycles", std::to_string(cycles_));
+  add("stalls", std::to_string(stall_->stalls()));
+  add("keep_outs", std::to_string(planner_->keepOuts().size()));
   add("cycle_time_mean_ms", std::to_string(1e3 * cycle_time_.meanS()));
   add("cycle_time_max_ms", std::to_string(1e3 * cycle_time_.maxS()));
   add("stage_local_graph_ms", std::to_string(1e3 * last_timing_.local_graph_s));

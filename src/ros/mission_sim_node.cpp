@@ -93,6 +93,7 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
       .optional("ground/max_linear_accel_mps2", &gc.max_linear_accel_mps2)
       .optional("ground/max_angular_accel_radps2", &gc.max_angular_accel_radps2)
       .optional("ground/lookahead_m", &gc.lookahead_m)
+      .optional("ground/max_path_deviation_m", &gc.max_path_deviation_m)
       .optional("ground/goal_tolerance_m", &gc.goal_tolerance_m)
       .optional("ground/turn_in_place_rad", &gc.turn_in_place_rad)
       .optional("ground/heading_gain", &gc.heading_gain);

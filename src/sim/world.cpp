@@ -410,7 +410,14 @@ std::vector<GroundLevel> World::groundLevels(double x, double y) const {
       GroundLevel g;
       g.z_m = z;
       const Vec3d p(x, y, g.z_m);
-      const Vec3d n = prims_[e.prim].outwardNormal(p);
+      Vec3d n = prims_[e.prim].outwardNormal(p);
+      if (std::abs(n.z()) < 1e-9) {
+        // The ray runs in a side face's plane (a cell centre on a seam), which ties with the face
+        // it crossed: ask again a hair inside the primitive horizontally.
+        Vec2d in = prims_[e.prim].center.head<2>() - p.head<2>();
+        if (in.norm() > 1e-12) in.normalize();
+        n = prims_[e.prim].outwardNormal(p + Vec3d(1e-7 * in.x(), 1e-7 * in.y(), 0.0));
+      }
       g.normal_W = e.carve ? Vec3d(-n) : n;
       g.material = surfaceMaterial(e.prim, p, g.normal_W);
       g.terrain_class = terrainClassOf(g.material);

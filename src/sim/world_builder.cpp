@@ -77,10 +77,31 @@ void WorldBuilder::addWallBlocks(const TunnelSpec& t, const Vec3d& a, const Vec3
       p.half_m = Vec3d(0.5 * block_len, 0.5 * thickness, 0.5 * (z1 - z0));
       const double y = side * (hw - depth + 0.5 * thickness);
       p.center = a + R * Vec3d(s + 0.5 * block_len, y, 0.5 * (z0 + z1));
-      world_->addSolid(p, t.walls);
+      const Vec3d behind = a + R * Vec3d(s + 0.5 * block_len, side * (hw + 0.1), 0.5 * (z0 + z1));
+      wall_blocks_.push_back({p, t.walls, behind});
       s += block_len + rng_.uniform(0.1, 0.8);
     }
   }
+}
+
+std::size_t WorldBuilder::finishWallBlocks() {
+  std::size_t left_out = 0;
+  for (const WallBlock& b : wall_blocks_) {
+    bool open_behind = false;
+    for (const Primitive& p : world_->primitives()) {
+      if (p.role == Primitive::Role::kCarve && p.contains(b.behind_W)) {
+        open_behind = true;
+        break;
+      }
+    }
+    if (open_behind) {
+      ++left_out;
+    } else {
+      world_->addSolid(b.box, b.material);
+    }
+  }
+  wall_blocks_.clear();
+  return left_out;
 }
 
 void WorldBuilder::addStairs(const StairsSpec& s) {

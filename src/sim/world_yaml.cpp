@@ -299,6 +299,7 @@ World parse(const YAML::Node& root, const std::string& file, const World::Config
     readTunnels(top, b);
     readVolumes(top, b);
     readSolids(top, b);
+    b.finishWallBlocks();
     if (w.numCarves() == 0) {
       top.fail("tunnels", "(with junctions, chambers, shafts): the world carves no free space");
     }

@@ -3,6 +3,7 @@
 // corridors (it drives them within its speed and acceleration limits).
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/mission/ground_driver.h"
+#include "marsupial_explorer/mission/path_tracker.h"
 
 #include <gtest/gtest.h>
 
@@ -139,6 +140,68 @@ TEST(GroundDriver, DrivesAClearCorridorWithinItsLimits) {
   // The pose stands on the floor with level attitude in a flat tunnel.
   EXPECT_NEAR(d.pose().translation().z(), 0.0, 1e-9);
   EXPECT_NEAR(d.pose().linear().col(2).z(), 1.0, 1e-9);
+}
+
+// A 90 degree bend in a tunnel 1.15 m wide, driven along the centre line: the gate's footprint
+// (the 0.385 m disc and the hazard ring next to the walls) has a few centimetres to spare. A
+// 0.8 m carrot that cuts the bend reaches the inner wall and stops; one that comes nearer at the
+// bend (and slows for it) stays within max_path_deviation_m of the path and gets round.
+TEST(GroundDriver, DrivesATightBendAsPlanned) {
+  const World w = World::fromYamlString(
+      "name: bend\nstart: {position: [1, 0, 0]}\n"
+      "tunnels: [{name: t, points: [[0, 0, 0], [6, 0, 0], [6, 6, 0]], width_m: 1.15, "
+      "height_m: 2.5}]\n");
+  const TraversalCheck check(w, RobotModel::husky(), w.info().start_W);
+  auto drive = [&](double max_deviation, double* worst) {
+    GroundDriverConfig c;
+    c.max_path_deviation_m = max_deviation;
+    auto d = std::make_unique<GroundDriver>(check, c, w.info().start_W, 0.0);
+    d->setPath({Vec3d(1, 0, 0), Vec3d(6, 0, 0), Vec3d(6, 5, 0)});
+    *worst = 0.0;
+    for (int i = 0; i < 3000 && d->state() != DriveState::kArrived && !d->stuck(); ++i) {
+      d->step(kDt);
+      // Distance to the L-shaped path.
+      const Vec2d p = d->pose().translation().head<2>();
+      const double to_first = std::hypot(std::max(0.0, p.x() - 6.0), p.y());
+      const double to_second = std::hypot(p.x() - 6.0, std::max(0.0, -p.y()));
+      *worst = std::max(*worst, std::min(to_first, to_second));
+    }
+    return d;
+  };
+  double worst = 0.0;
+  const auto planned = drive(0.1, &worst);
+  EXPECT_EQ(planned->state(), DriveState::kArrived) << planned->stuckReason();
+  EXPECT_EQ(planned->stuckEvents(), 0u);
+  EXPECT_LE(worst, 0.1);
+  const auto cutting = drive(1e3, &worst);
+  EXPECT_TRUE(cutting->stuck());
+  EXPECT_GT(worst, 0.1);
+}
+
+TEST(PathTracker, TheCarrotComesNearerAtABend) {
+  PathTracker<2> t;
+  t.setPath({Vec2d(0, 0), Vec2d(4, 0), Vec2d(4, 4)});
+  // On a straight stretch the carrot is the full lookahead along the path.
+  double used = 0.0;
+  EXPECT_TRUE(t.carrotWithin(Vec2d(1, 0), 0.8, 0.1, 0.1, &used).isApprox(Vec2d(1.8, 0)));
+  EXPECT_DOUBLE_EQ(used, 0.8);
+  // 0.5 m before the corner, 0.3 m of carrot round it would cut the corner by 0.26 m: the
+  // carrot stops where the corner is 0.1 m from the line to it (x d / sqrt(x^2 + d^2) = 0.1).
+  const Vec2d at(3.5, 0);
+  const Vec2d c = t.carrotWithin(at, 0.8, 0.1, 0.1, &used);
+  const double d = 0.1 * 0.5 / std::sqrt(0.25 - 0.01);
+  EXPECT_NEAR(used, 0.5 + d, 0.01);
+  EXPECT_NEAR(c.x(), 4.0, 1e-9);
+  EXPECT_NEAR(c.y(), used - 0.5, 1e-9);
+  const double off = std::abs((c - at).normalized().x() * (0.0 - at.y()) -
+                              (c - at).normalized().y() * (4.0 - at.x()));
+  EXPECT_LE(off, 0.1 + 1e-9);
+  // A robot 0.3 m off the path steers back to it more steeply than the full lookahead would.
+  const Vec2d off_path(1, 0.3);
+  const Vec2d back = t.carrotWithin(off_path, 0.8, 0.1, 0.1, &used);
+  EXPECT_LT(used, 0.8);
+  EXPECT_GE(used, 0.1);
+  EXPECT_NEAR(back.y(), 0.0, 1e-9);
 }
 
 TEST(GroundDriver, FollowsARampAndTiltsWithIt) {

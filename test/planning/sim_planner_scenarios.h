@@ -72,9 +72,6 @@ inline SimScenario stairsGalleryScenario() {
 
 /// The robot has driven from the world's start (3, 0) past the pillar at (1.8, -2.6) into the hub
 /// and turns in place there: every branch is seen from inside the hub only (none has been driven).
-/// These scans leave an unobserved column at body height in the south branch around (2.9, -6.4)
-/// (weight 0 in the TSDF; a scan from the branch's mouth (3, -4.5) observes it), which the
-/// collision check (unknown = occupied) does not cross: see docs/planner_tuning.md.
 inline SimScenario tunnelJunctionScenario() {
   SimScenario s{"tunnel_junction",
                 {{3.0, 0.0, M_PI}, {3.0, -1.2, -M_PI / 2}, {1.5, 0.3, M_PI}},
@@ -148,10 +145,12 @@ struct SimMaps {
   }
 };
 
-/// The shipped planner values (the core Config defaults = config/ground/planner.yaml) with a seed.
+/// The shipped planner values (the core Config defaults = config/ground/planner.yaml, and the
+/// yaml's body radius) with a seed.
 inline HierarchicalPlannerConfig shippedPlannerConfig(std::uint32_t seed) {
   HierarchicalPlannerConfig c;
   c.local_graph.seed = seed;
+  c.local_graph.collision_radius_m = 0.45;  // the Husky's, as config/ground/planner.yaml
   return c;
 }
 

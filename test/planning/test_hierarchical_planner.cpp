@@ -121,6 +121,53 @@ TEST(HierarchicalPlanner, ARobotCloserToTheWallThanTheRadiusCanStillLeave) {
   }
 }
 
+// A keep-out (StallMonitor) across the middle of a corridor: the next plans go round it, and a
+// kept global frontier inside one is dropped.
+TEST(HierarchicalPlanner, PlansGoRoundAKeepOut) {
+  CorridorWorld w;
+  w.corridors = {Box2{-2, 20, -1.5, 1.5}};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    HierarchicalPlannerConfig c = groundConfig(seed);
+    c.global_graph.link_radius_m = 20.0;  // keep the far frontiers of this one cycle
+    HierarchicalPlanner planner(c);
+    const PlanarPose robot{Vec3d(0, 0, 0.1), 0.0};
+    planner.plan(robot, &w, w);
+    ASSERT_FALSE(planner.globalGraph().frontiers().empty());
+    KeepOut ahead;
+    ahead.center_W = Vec3d(1.5, 0.0, 0.7);
+    ahead.radius_m = 0.6;
+    planner.addKeepOut(ahead);
+    KeepOut on_frontier;
+    on_frontier.center_W = planner.globalGraph().frontiers().front().position;
+    on_frontier.radius_m = 0.2;
+    planner.addKeepOut(on_frontier);
+    ASSERT_EQ(planner.keepOuts().size(), 2u);
+
+    const PlanResult r = planner.plan(robot, &w, w);
+    ASSERT_EQ(r.decision.decision, Decision::kExplore) << r.decision.reason;
+    for (const auto& n : r.local.nodes) {
+      EXPECT_FALSE(ahead.contains(n.position)) << n.position.transpose();
+    }
+    const auto& path = r.paths[r.decision.path_index].positions;
+    EXPECT_GT(path.back().x(), 3.0);  // still down the corridor, round the keep-out
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      EXPECT_FALSE(ahead.intersects(path[k - 1], path[k])) << "seed " << seed << " edge " << k;
+    }
+    for (const auto& f : planner.globalGraph().frontiers()) {
+      EXPECT_FALSE(on_frontier.contains(f.position)) << f.position.transpose();
+    }
+  }
+  // At most kMaxKeepOuts are kept, the oldest dropped.
+  HierarchicalPlanner planner(groundConfig(1));
+  for (std::size_t i = 0; i < HierarchicalPlanner::kMaxKeepOuts + 5; ++i) {
+    KeepOut k;
+    k.center_W = Vec3d(static_cast<double>(i), 0, 0);
+    planner.addKeepOut(k);
+  }
+  ASSERT_EQ(planner.keepOuts().size(), HierarchicalPlanner::kMaxKeepOuts);
+  EXPECT_EQ(planner.keepOuts().front().center_W.x(), 5.0);
+}
+
 TEST(HierarchicalPlanner, AerialModeNeedsNoTerrainAndNeverDeploys) {
   CorridorWorld w = junction();
   auto c = groundConfig(2);

@@ -34,11 +34,9 @@ TEST(PlannerOnSimMaps, StairsGalleryDeploysAtTheFootOfTheStairs) {
   EXPECT_GE(pass, 9) << "seeds with a deployment zone at the foot of the stairs";
 }
 
-// The issue asks for every branch in every seed. Measured with the shipped values: east, north
-// and west in 10 of 10 seeds, south_rising in 6 of 10 — the hub scans leave an unobserved column
-// at body height in the south branch (sim_planner_scenarios.h), and in those 4 seeds no frontier
-// short of it is sampled. The test holds what is met and that the full criterion does not regress
-// below 6 seeds (docs/planner_tuning.md, docs/graph_planner_node.md).
+// Every branch in every seed. (Until the world builder stopped leaving roughness blocks standing
+// free inside the hub, a slab at the east tunnel's mouth shadowed the south branch from the scans
+// and 4 seeds had no confident path into it.)
 TEST(PlannerOnSimMaps, TunnelJunctionHasAConfidentPathIntoEveryBranchAndNoDeployment) {
   const SimMaps maps(tunnelJunctionScenario());
   int pass = 0;
@@ -52,11 +50,9 @@ TEST(PlannerOnSimMaps, TunnelJunctionHasAConfidentPathIntoEveryBranchAndNoDeploy
               << describePlan(r) << "\n";
     EXPECT_FALSE(r.deployment.has_value()) << "seed " << seed;
     EXPECT_EQ(r.decision.decision, Decision::kExplore) << "seed " << seed;
-    for (const char* branch : {" east", " north", " west"}) {
-      EXPECT_EQ(why.find(branch), std::string::npos) << "seed " << seed << ": " << why;
-    }
+    EXPECT_TRUE(ok) << "seed " << seed << ": " << why;
   }
-  EXPECT_GE(pass, 6) << "seeds with a confident path into all four branches";
+  EXPECT_EQ(pass, kSeeds) << "seeds with a confident path into all four branches";
 }
 
 TEST(PlannerOnSimMaps, MixedTerrainPrefersTheDryRoute) {

@@ -129,6 +129,44 @@ TEST(WorldQueries, GroundLevelsOfAColumn) {
   EXPECT_TRUE(w.groundLevels(0.0, 30.0).empty());
 }
 
+// A column exactly in the plane of a tunnel segment's end face (the second segment of a bend
+// starts at y = 0) ties the floor it crosses with that face: the floor still faces up.
+TEST(WorldQueries, AFloorOnASeamFacesUp) {
+  const World w = World::fromYamlString(
+      "name: bend\nstart: {position: [1, 0, 0]}\n"
+      "tunnels: [{name: t, points: [[0, 0, 0], [6, 0, 0], [6, 6, 0]], width_m: 1.3, "
+      "height_m: 2.5}]\n");
+  for (const double x : {6.05, 6.2, 6.4}) {
+    const auto levels = w.groundLevels(x, 0.0);
+    ASSERT_EQ(levels.size(), 1u) << x;
+    EXPECT_NEAR(levels[0].z_m, 0.0, 1e-9);
+    EXPECT_NEAR(levels[0].normal_W.z(), 1.0, 1e-9) << x;
+  }
+}
+
+// Roughness blocks stand against rock: where a tunnel's wall opens into a junction (its first
+// metres inside the hub) no block is left standing free in the hub, and they remain further on.
+TEST(WorldQueries, WallRoughnessStaysOutOfAJunction) {
+  const std::string yaml =
+      "name: hub\nseed: 3\nstart: {position: [1, 0, 0]}\n"
+      "junctions: [{center: [0, 0, 0], radius_m: 4.5, height_m: 3.5}]\n"
+      "tunnels: [{name: t, points: [[0, 0, 0], [20, 0, 0]], width_m: 4.0, height_m: 3.0, "
+      "wall_roughness_m: 0.12}]\n";
+  const World w = World::fromYamlString(yaml);
+  for (double x = -4.2; x <= 4.2; x += 0.1) {
+    for (double y = -4.2; y <= 4.2; y += 0.1) {
+      if (std::hypot(x, y) > 4.2) continue;
+      for (double z : {0.3, 1.0, 2.0}) {
+        ASSERT_FALSE(w.isOccupied(Vec3d(x, y, z))) << x << ", " << y << ", " << z;
+      }
+    }
+  }
+  // Beyond the hub the walls are still rough: some point within 0.12 m of the wall is rock.
+  int rock = 0;
+  for (double x = 6.0; x <= 18.0; x += 0.1) rock += w.isOccupied(Vec3d(x, 1.93, 1.0));
+  EXPECT_GT(rock, 10);
+}
+
 TEST(WorldYaml, EveryShippedWorldLoads) {
   for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain"}) {
     const World w =

@@ -1,5 +1,6 @@
 // The simulated Husky of the closed-loop mission: unicycle kinematics with speed and acceleration
-// limits following a way point or a path (pure pursuit), on the true floor (height, pitch and roll
+// limits following a way point or a path (pure pursuit; the carrot comes nearer at a bend so the
+// bend is driven as planned), on the true floor (height, pitch and roll
 // from the world), and a physical gate: before every sub-step the next footprint is checked
 // against the ground truth (TraversalCheck); a move it cannot make is refused, the robot stops and
 // reports "stuck" with the reason, so a planner that chose wrong is visible. Not thread-safe.
@@ -20,10 +21,13 @@ struct GroundDriverConfig {
   double max_linear_accel_mps2 = 1.0;     //!< > 0
   double max_angular_accel_radps2 = 3.0;  //!< > 0
   double lookahead_m = 0.8;               //!< pure-pursuit carrot along a path, > 0
-  double goal_tolerance_m = 0.3;          //!< arrived within this distance (xy) [m], > 0
-  double turn_in_place_rad = 0.7;         //!< larger heading errors turn on the spot, (0, pi]
-  double heading_gain = 2.0;              //!< angular speed per rad of heading error [1/s], > 0
-  double max_substep_m = 0.05;            //!< translation checked per sub-step [m], > 0
+  //! The carrot comes nearer where the path between it and the robot would stray further than
+  //! this from the robot's straight line to it: bends are driven as planned, not cut [m], > 0.
+  double max_path_deviation_m = 0.1;
+  double goal_tolerance_m = 0.3;   //!< arrived within this distance (xy) [m], > 0
+  double turn_in_place_rad = 0.7;  //!< larger heading errors turn on the spot, (0, pi]
+  double heading_gain = 2.0;       //!< angular speed per rad of heading error [1/s], > 0
+  double max_substep_m = 0.05;     //!< translation checked per sub-step [m], > 0
   void validate() const;
 };
 
@@ -62,6 +66,7 @@ class GroundDriver {
 
  private:
   void updatePose();
+  double passedRadius() const;
 
   const TraversalCheck* check_;
   GroundDriverConfig config_;

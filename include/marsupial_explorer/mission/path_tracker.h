@@ -65,6 +65,27 @@ class PathTracker {
     return path_.back();
   }
 
+  /// The carrot at most `lookahead` along the path, but no further than keeps the path from
+  /// `at`'s projection to the carrot (its vertices and the projection itself) within
+  /// `max_deviation` of the straight line from `at` to the carrot: a bend is driven as planned,
+  /// not cut, and a robot off the path steers back to it. Never nearer than `min_lookahead`
+  /// (bisection, 1 % of `lookahead`); *used (if given) is the carrot's distance along the path
+  /// that was kept. Requires a non-empty path.
+  Point carrotWithin(const Point& at, double lookahead, double min_lookahead, double max_deviation,
+                     double* used = nullptr) const {
+    double lo = lookahead;
+    if (deviation(at, lookahead) > max_deviation) {
+      lo = std::min(min_lookahead, lookahead);
+      double hi = lookahead;
+      while (hi - lo > 0.01 * lookahead) {
+        const double mid = 0.5 * (lo + hi);
+        (deviation(at, mid) <= max_deviation ? lo : hi) = mid;
+      }
+    }
+    if (used) *used = lo;
+    return carrot(at, lo);
+  }
+
   /// Distance from `at` along the rest of the path to its end (0 for an empty path).
   double distanceToEnd(const Point& at) const {
     if (path_.empty()) return 0.0;
@@ -76,6 +97,32 @@ class PathTracker {
   }
 
  private:
+  /// The largest distance of the path from `at`'s projection to carrot(at, lookahead) from the
+  /// segment `at` -> carrot.
+  double deviation(const Point& at, double lookahead) const {
+    if (path_.size() < 2 || segment_ + 1 >= path_.size()) return 0.0;
+    const Point c = carrot(at, lookahead);
+    const Point a = path_[segment_], b = path_[segment_ + 1];
+    const Point ab = b - a;
+    const double len = ab.norm();
+    const double s = len > 0 ? std::clamp((at - a).dot(ab) / len, 0.0, len) : 0.0;
+    const Point p = len > 0 ? Point(a + (s / len) * ab) : a;
+    double worst = distanceToSegment(p, at, c);
+    double along = len - s;  // from the projection to path_[k + 1]
+    for (std::size_t k = segment_ + 1; k + 1 < path_.size() && along < lookahead; ++k) {
+      worst = std::max(worst, distanceToSegment(path_[k], at, c));
+      along += (path_[k + 1] - path_[k]).norm();
+    }
+    return worst;
+  }
+
+  static double distanceToSegment(const Point& q, const Point& a, const Point& b) {
+    const Point ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (q - (a + t * ab)).norm();
+  }
+
   std::vector<Point> path_;  //!< empty: no goal
   std::size_t segment_ = 0;  //!< progress along path_
 };

@@ -78,6 +78,12 @@ class HierarchicalPlanner {
   /// Seeds the global graph with a unified graph received from another robot (paper §IV-B); new
   /// node ids start above the graph's. Returns the number of frontiers kept.
   std::size_t seedGlobalGraph(const NavigationGraph& unified);
+  /// A place the robot could not pass (StallMonitor): no node, edge or kept global frontier in
+  /// it from the next cycle on. At most kMaxKeepOuts are kept, the oldest dropped first.
+  void addKeepOut(const KeepOut& zone);
+  const std::vector<KeepOut>& keepOuts() const { return local_builder_.keepOuts(); }
+  static constexpr std::size_t kMaxKeepOuts = 64;
+
   const GainEvaluator& gainEvaluator() const { return gains_; }
   const GlobalGraph& globalGraph() const { return global_; }
   /// The unified graph of a cycle that declared a deployment (paper §IV-B); nullopt otherwise.

@@ -4,10 +4,12 @@
 #pragma once
 
 #include "marsupial_explorer/planning/indexed_graph.h"
+#include "marsupial_explorer/planning/keep_out.h"
 #include "marsupial_explorer/planning/map_interfaces.h"
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 namespace me {
 
@@ -45,15 +47,22 @@ class LocalGraphBuilder {
   /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad).
   bool edgeAllowed(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
   /// An edge from the root: as edgeAllowed, but a robot that already stands closer to the rock
-  /// than the collision radius may still leave (its first radius checked at half the radius).
+  /// than the collision radius may still leave (its first radius checked at half the radius),
+  /// and a keep-out the robot stands in does not hold it.
   bool rootEdgeAllowed(const Vec3d& root, const Vec3d& b, const VolumetricMap& volume) const;
+  /// Places no node is sampled in and no edge crosses (keep_out.h); replaces the previous set.
+  void setKeepOuts(std::vector<KeepOut> zones) { keep_outs_ = std::move(zones); }
+  const std::vector<KeepOut>& keepOuts() const { return keep_outs_; }
 
  private:
   bool sample(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume,
               Vec3d* out);
 
+  bool edgeClear(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
+
   LocalGraphConfig config_;
   std::mt19937 rng_;
+  std::vector<KeepOut> keep_outs_;
 };
 
 }  // namespace me

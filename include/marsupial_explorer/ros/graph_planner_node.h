@@ -5,12 +5,14 @@
 // `candidate_paths` (CandidatePathArray), `deployment_zone` (latched), `status` (std_msgs/String)
 // and `/diagnostics` with per-stage timing and drop counters. Ground mode hands the unified graph
 // to the aerial robot (HandoffClient) when a deployment zone is declared; aerial mode seeds its
-// global graph from `unified_graph`. Callbacks run on the single ROS spinner thread.
+// global graph from `unified_graph`. A robot that does not move along its path for stall/timeout_s
+// gets a keep-out there (StallMonitor). Callbacks run on the single ROS spinner thread.
 #pragma once
 
 #include "marsupial_explorer/common/scoped_timer.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
+#include "marsupial_explorer/planning/stall_monitor.h"
 #include "marsupial_explorer/planning/tsdf_volumetric_map.h"
 #include "marsupial_explorer/ros/graph_markers.h"
 #include "marsupial_explorer/ros/handoff_client.h"
@@ -58,7 +60,10 @@ class GraphPlannerNode {
   void unifiedGraphCallback(const ::marsupial_explorer::NavigationGraph::ConstPtr& msg);
   void planCycle();
   std::optional<PlanarPose> robotPose(const ros::Time& now);
-  void publish(const PlanResult& result, const ros::Time& stamp);
+  /// Publishes a cycle's results; returns the path the robot is sent along (empty: stand).
+  std::vector<Vec3d> publish(const PlanResult& result, const ros::Time& stamp);
+  void checkStall(const PlanResult& result, const PlanarPose& robot, const std::vector<Vec3d>& path,
+                  const ros::Time& now);
   void publishPath(const std::vector<Vec3d>& path, const ros::Time& stamp);
   void maybeHandoff(const PlanResult& result, const PlanarPose& robot, const ros::Time& stamp);
   void publishDiagnostics();
@@ -70,6 +75,7 @@ class GraphPlannerNode {
   std::unique_ptr<TsdfVolumetricMap> volume_;
   std::unique_ptr<GridTerrainMap> terrain_;
   std::unique_ptr<HandoffClient> handoff_;
+  std::unique_ptr<StallMonitor> stall_;
   GraphMarkerConfig marker_config_;
   ros::Time grid_stamp_;
 

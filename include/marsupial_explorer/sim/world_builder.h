@@ -73,12 +73,23 @@ class WorldBuilder {
   void addTunnel(const TunnelSpec& t);
   /// One solid box per step.
   void addStairs(const StairsSpec& s);
+  /// Adds the tunnels' roughness blocks once every free volume is carved: a block whose wall is
+  /// open behind it (a tunnel's mouth inside a junction, a crossing tunnel or chamber) would
+  /// stand free in that space, so it is left out. Returns the number left out.
+  std::size_t finishWallBlocks();
 
  private:
   void addWallBlocks(const TunnelSpec& t, const Vec3d& a, const Vec3d& b);
 
+  struct WallBlock {
+    Primitive box;
+    Material material;
+    Vec3d behind_W;  //!< a point just behind the wall the block stands against
+  };
+
   World* world_;
   SplitMix64 rng_;
+  std::vector<WallBlock> wall_blocks_;
 };
 
 }  // namespace me
