@@ -15,6 +15,8 @@
          rviz         false   rviz with rviz/mission.rviz
          record_bag   ""      a bag path: record the mission (poses, commands, graphs, status)
          record_sensors false  also record the LiDAR clouds and camera images (large)
+         record_views false  also record what rviz/mission.rviz shows (both robots' graphs
+                              markers and occupied voxels), for scripts/rviz_snapshot
          ground_tsdf_range_m 12  the ground TSDF's integration range in the mission (the shipped
                               20 m makes a straight tunnel inside the 20 m local box look fully
                               explored from the start: docs/mission_sim_node.md)
@@ -31,6 +33,7 @@
   <arg name="rviz" default="false"/>
   <arg name="record_bag" default=""/>
   <arg name="record_sensors" default="false"/>
+  <arg name="record_views" default="false"/>
   <arg name="report_dir" default=""/>
   <arg name="exit_on_end" default="true"/>
   <arg name="ground_tsdf_range_m" default="12.0"/>
@@ -82,8 +85,10 @@
        /ground/camera/color/camera_info /ground/camera/aligned_depth_to_color/image_raw
        /ground/camera/aligned_depth_to_color/camera_info /ground_truth/class_image
        /aerial/lidar/points"/>
-  <node if="$(eval record_bag != '' and not record_sensors)" pkg="rosbag" type="record"
-        name="mission_record" args="--lz4 -O $(arg record_bag) $(arg mission_topics)"/>
-  <node if="$(eval record_bag != '' and record_sensors)" pkg="rosbag" type="record"
-        name="mission_record" args="--lz4 -O $(arg record_bag) $(arg mission_topics) $(arg sensor_topics)"/>
+  <arg name="view_topics" value="/ground/graphs /aerial/graphs /ground/occupied_voxels
+       /aerial/occupied_voxels /ground/elevation_cloud"/>
+  <arg name="sensor_part" value="$(eval sensor_topics if record_sensors else '')"/>
+  <arg name="view_part" value="$(eval view_topics if record_views else '')"/>
+  <node if="$(eval record_bag != '')" pkg="rosbag" type="record" name="mission_record"
+        args="--lz4 -O $(arg record_bag) $(arg mission_topics) $(arg sensor_part) $(arg view_part)"/>
 </launch>
