@@ -89,7 +89,13 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     DecisionResult r;
     r.decision = Decision::kDeploy;
     r.path_index = i;
-    r.barrier_index = critical == 0 ? 0 : critical - 1;  // last confident node before the barrier
+    // The zone: the last confident node before the barrier that stands on mapped terrain, so the
+    // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
+    // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
+    // over the pit, and the Husky drove to its edge and stopped there.
+    std::size_t zone = critical == 0 ? 0 : critical - 1;
+    while (zone > 0 && zone < p.terrain_known.size() && !p.terrain_known[zone]) --zone;
+    r.barrier_index = zone;
     for (std::size_t k = critical; k < p.node_ids.size() && k < p.is_frontier.size(); ++k) {
       if (p.is_frontier[k]) r.frontiers_beyond.push_back(p.node_ids[k]);
     }

@@ -48,6 +48,27 @@ TEST_F(DetectorTest, FollowsTheBestConfidentPath) {
   EXPECT_EQ(r.path_index, 1u);
 }
 
+// Nodes over unknown terrain (an unobserved pit floor) read as confident; the zone is the last
+// confident node before the barrier on mapped terrain, where the robot can drive.
+TEST_F(DetectorTest, TheZoneStandsOnMappedTerrain) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  const DeploymentDetector d(dc);
+  std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
+  paths[0].terrain_known = {true, true, false, false, true, true};
+  auto r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 1u);  // not node 3 over the unknown floor
+  // Known terrain all the way: the node just before the barrier, as before.
+  paths[0].terrain_known.assign(6, true);
+  r = d.decideOnce(paths);
+  EXPECT_EQ(r.barrier_index, 3u);
+  // Nothing known but the root: the robot's own place.
+  paths[0].terrain_known = {true, false, false, false, false, false};
+  r = d.decideOnce(paths);
+  EXPECT_EQ(r.barrier_index, 0u);
+}
+
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;

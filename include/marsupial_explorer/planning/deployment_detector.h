@@ -21,6 +21,9 @@ struct EvaluatedPath {
   std::vector<double> node_confidence;  //!< C(n) per node (eq. 7)
   std::vector<double> node_gain;        //!< Φ(n) per node (eq. 6)
   std::vector<bool> is_frontier;        //!< Φ(n) > Φ_min per node
+  //! per node: T^g came from the terrain map (false: unknown terrain, e.g. an unobserved pit
+  //! floor, whose C comes from the unknown values). Empty: all known (aerial, tests).
+  std::vector<bool> terrain_known;
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)
 };
