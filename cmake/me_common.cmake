@@ -15,6 +15,7 @@ me_add_gtest(test_common
   test/common/test_config_check.cpp
   test/common/test_transform.cpp
   test/common/test_navigation_graph.cpp
+  test/common/test_segment_geometry.cpp
   LIBS me_common)
 
 me_add_benchmark(bench_polygon_raster bench/bench_polygon_raster.cpp LIBS me_common)

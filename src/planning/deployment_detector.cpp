@@ -83,6 +83,11 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     const auto& p = paths[i];
     if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) continue;
     const std::size_t critical = p.confidence.first_critical;
+    // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
+    // the elevation grid) has its C from the unknown value and from the few voxels seen there,
+    // e.g. a wall's column at a distance, so it is no reason to stop exploring. The robot finds
+    // out when it comes nearer; until then the path is neither followed nor deployed along.
+    if (critical < p.terrain_known.size() && !p.terrain_known[critical]) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;

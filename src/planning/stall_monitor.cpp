@@ -1,6 +1,7 @@
 #include "marsupial_explorer/planning/stall_monitor.h"
 
 #include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/common/segment_geometry.h"
 #include "marsupial_explorer/common/transform.h"
 
 #include <algorithm>
@@ -17,10 +18,7 @@ std::pair<std::size_t, Vec3d> nearestOnPath(const std::vector<Vec3d>& path, cons
   Vec3d best = path.front();
   double best_d = (p - best).norm();
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    const Vec3d ab = path[k + 1] - path[k];
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - path[k]).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    const Vec3d q = path[k] + t * ab;
+    const Vec3d q = closestOnSegment(p, path[k], path[k + 1]);
     const double d = (p - q).norm();
     if (d < best_d) {
       best_d = d;

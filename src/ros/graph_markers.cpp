@@ -87,4 +87,21 @@ visualization_msgs::MarkerArray toMarkers(const NavigationGraph& graph,
   return array;
 }
 
+visualization_msgs::Marker cylinderMarker(const std_msgs::Header& header, const std::string& ns,
+                                          int id, const Vec3d& center, double diameter_m,
+                                          double height_m, const Rgb& c, float alpha) {
+  visualization_msgs::Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.id = id;
+  m.type = visualization_msgs::Marker::CYLINDER;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.position = point(center);
+  m.pose.orientation.w = 1.0;
+  m.scale.x = m.scale.y = diameter_m;
+  m.scale.z = height_m;
+  m.color = color(c, alpha);
+  return m;
+}
+
 }  // namespace me

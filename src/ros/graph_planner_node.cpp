@@ -269,34 +269,16 @@ std::vector<Vec3d> GraphPlannerNode::publish(const PlanResult& r, const ros::Tim
     core_zone.header = header;  // the core leaves the stamp to the node: this cycle's time
     mmsg::DeploymentZone zone = toMsg(core_zone);
     zone_pub_.publish(zone);
-    visualization_msgs::Marker m;
-    m.header = zone.header;
-    m.ns = "deployment_zone";
-    m.type = visualization_msgs::Marker::CYLINDER;
-    m.pose = zone.pose;
-    m.scale.x = m.scale.y = 1.5;
-    m.scale.z = 0.1;
-    m.color.r = 1.0f;
-    m.color.g = 0.4f;
-    m.color.a = 0.7f;
-    markers.markers.push_back(m);
+    markers.markers.push_back(cylinderMarker(zone.header, "deployment_zone", 0, core_zone.position,
+                                             1.5, 0.1, Rgb{1.0f, 0.4f, 0.0f}, 0.7f));
   }
+  std_msgs::Header keep_out_header;
+  keep_out_header.frame_id = config_.map_frame;
+  keep_out_header.stamp = stamp;
   for (const KeepOut& k : planner_->keepOuts()) {
-    visualization_msgs::Marker m;
-    m.header.frame_id = config_.map_frame;
-    m.header.stamp = stamp;
-    m.ns = "keep_outs";
-    m.id = static_cast<int>(markers.markers.size());
-    m.type = visualization_msgs::Marker::CYLINDER;
-    m.pose.position.x = k.center_W.x();
-    m.pose.position.y = k.center_W.y();
-    m.pose.position.z = k.center_W.z();
-    m.pose.orientation.w = 1.0;
-    m.scale.x = m.scale.y = 2.0 * k.radius_m;
-    m.scale.z = 2.0 * k.half_height_m;
-    m.color.r = 0.9f;
-    m.color.a = 0.4f;
-    markers.markers.push_back(m);
+    markers.markers.push_back(cylinderMarker(
+        keep_out_header, "keep_outs", static_cast<int>(markers.markers.size()), k.center_W,
+        2.0 * k.radius_m, 2.0 * k.half_height_m, Rgb{0.9f, 0.0f, 0.0f}, 0.4f));
   }
   markers_pub_.publish(markers);
   std_msgs::String status;

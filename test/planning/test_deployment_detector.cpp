@@ -63,10 +63,30 @@ TEST_F(DetectorTest, TheZoneStandsOnMappedTerrain) {
   paths[0].terrain_known.assign(6, true);
   r = d.decideOnce(paths);
   EXPECT_EQ(r.barrier_index, 3u);
-  // Nothing known but the root: the robot's own place.
-  paths[0].terrain_known = {true, false, false, false, false, false};
+  // Nothing known before the barrier but the root: the robot's own place.
+  paths[0].terrain_known = {true, false, false, false, true, false};
   r = d.decideOnce(paths);
   EXPECT_EQ(r.barrier_index, 0u);
+}
+
+// A critical node beyond the elevation map (T^g unknown) is no observed barrier: no deployment
+// until the robot has seen the terrain there. This was a false zone in tunnel_junction's hub.
+TEST_F(DetectorTest, AnUnobservedBarrierIsNoDeployment) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  const DeploymentDetector d(dc);
+  std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
+  paths[0].terrain_known = {true, true, true, true, false, false};
+  EXPECT_EQ(d.decideOnce(paths).decision, Decision::kNoPath);
+  // Another path whose barrier is mapped is still deployed along.
+  paths.push_back(makePath(10, {0.95, 0.9, 0.3, 0.9}, 1.0, eval_));
+  paths[1].terrain_known.assign(4, true);
+  const auto r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.path_index, 1u);
+  // Once the terrain there is mapped, the first path is a barrier again (and the better one).
+  paths[0].terrain_known.assign(6, true);
+  EXPECT_EQ(d.decideOnce(paths).path_index, 0u);
 }
 
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {

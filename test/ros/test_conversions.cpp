@@ -2,6 +2,7 @@
 // layers must come back bit for bit), and malformed messages are refused.
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/ros/diagnostics.h"
+#include "marsupial_explorer/ros/graph_markers.h"
 
 #include "marsupial_explorer/common/transform.h"
 
@@ -212,6 +213,27 @@ TEST(Diagnostics, AddValueFormatsNumbersAndKeepsOrder) {
   EXPECT_EQ(s.values[0].value, "42");
   EXPECT_EQ(s.values[1].value, "1.5");
   EXPECT_EQ(s.values[2].value, "ok");
+}
+
+TEST(GraphMarkers, CylinderMarkerIsUprightAtItsCentre) {
+  std_msgs::Header h;
+  h.frame_id = "map";
+  const auto m =
+      cylinderMarker(h, "keep_outs", 7, Vec3d(1, -2, 0.5), 0.6, 2.0, Rgb{0.9f, 0, 0}, 0.4f);
+  EXPECT_EQ(m.header.frame_id, "map");
+  EXPECT_EQ(m.ns, "keep_outs");
+  EXPECT_EQ(m.id, 7);
+  EXPECT_EQ(m.type, visualization_msgs::Marker::CYLINDER);
+  EXPECT_EQ(m.action, visualization_msgs::Marker::ADD);
+  EXPECT_DOUBLE_EQ(m.pose.position.x, 1.0);
+  EXPECT_DOUBLE_EQ(m.pose.position.y, -2.0);
+  EXPECT_DOUBLE_EQ(m.pose.position.z, 0.5);
+  EXPECT_DOUBLE_EQ(m.pose.orientation.w, 1.0);
+  EXPECT_DOUBLE_EQ(m.scale.x, 0.6);
+  EXPECT_DOUBLE_EQ(m.scale.y, 0.6);
+  EXPECT_DOUBLE_EQ(m.scale.z, 2.0);
+  EXPECT_FLOAT_EQ(m.color.r, 0.9f);
+  EXPECT_FLOAT_EQ(m.color.a, 0.4f);
 }
 
 }  // namespace

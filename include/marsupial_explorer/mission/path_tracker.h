@@ -3,6 +3,8 @@
 // bend is flown or driven as planned instead of cut towards a way point further along.
 #pragma once
 
+#include "marsupial_explorer/common/segment_geometry.h"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -46,14 +48,9 @@ class PathTracker {
   /// (the path's end when that is nearer). Requires a non-empty path.
   Point carrot(const Point& at, double lookahead) const {
     if (path_.size() == 1 || segment_ + 1 >= path_.size()) return path_.back();
-    const Point a = path_[segment_], b = path_[segment_ + 1];
-    const Point ab = b - a;
-    const double len = ab.norm();
-    const double s = len > 0 ? std::clamp((at - a).dot(ab) / len, 0.0, len) : 0.0;
     double remaining = lookahead;
     std::size_t k = segment_;
-    Point p = a;
-    if (len > 0) p += (s / len) * ab;
+    Point p = closestOnSegment(at, path_[segment_], path_[segment_ + 1]);
     while (k + 1 < path_.size()) {
       const Point next = path_[k + 1];
       const double d = (next - p).norm();
@@ -102,13 +99,9 @@ class PathTracker {
   double deviation(const Point& at, double lookahead) const {
     if (path_.size() < 2 || segment_ + 1 >= path_.size()) return 0.0;
     const Point c = carrot(at, lookahead);
-    const Point a = path_[segment_], b = path_[segment_ + 1];
-    const Point ab = b - a;
-    const double len = ab.norm();
-    const double s = len > 0 ? std::clamp((at - a).dot(ab) / len, 0.0, len) : 0.0;
-    const Point p = len > 0 ? Point(a + (s / len) * ab) : a;
+    const Point p = closestOnSegment(at, path_[segment_], path_[segment_ + 1]);
     double worst = distanceToSegment(p, at, c);
-    double along = len - s;  // from the projection to path_[k + 1]
+    double along = (path_[segment_ + 1] - p).norm();  // from the projection to path_[k + 1]
     for (std::size_t k = segment_ + 1; k + 1 < path_.size() && along < lookahead; ++k) {
       worst = std::max(worst, distanceToSegment(path_[k], at, c));
       along += (path_[k + 1] - path_[k]).norm();
@@ -117,10 +110,7 @@ class PathTracker {
   }
 
   static double distanceToSegment(const Point& q, const Point& a, const Point& b) {
-    const Point ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return (q - (a + t * ab)).norm();
+    return (q - closestOnSegment(q, a, b)).norm();
   }
 
   std::vector<Point> path_;  //!< empty: no goal

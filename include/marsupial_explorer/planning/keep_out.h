@@ -5,6 +5,7 @@
 // vertical extent (the robot's level), in the map frame.
 #pragma once
 
+#include "marsupial_explorer/common/segment_geometry.h"
 #include "marsupial_explorer/common/types.h"
 
 #include <algorithm>
@@ -25,10 +26,8 @@ struct KeepOut {
   /// Whether the segment a-b passes through the disc (horizontal distance, where the segment is
   /// within the vertical extent at its closest point).
   bool intersects(const Vec3d& a, const Vec3d& b) const {
-    const Vec2d ab = (b - a).head<2>();
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((center_W - a).head<2>().dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return contains(a + t * (b - a));
+    const Vec2d c = center_W.head<2>(), a2 = a.head<2>(), b2 = b.head<2>();
+    return contains(a + segmentParameter(c, a2, b2) * (b - a));
   }
 };
 

@@ -2,7 +2,9 @@
 // edges as lines. Pure function, thread-safe.
 #pragma once
 
+#include "marsupial_explorer/common/colormap.h"
 #include "marsupial_explorer/common/navigation_graph.h"
+#include "marsupial_explorer/common/types.h"
 
 #include <visualization_msgs/MarkerArray.h>
 
@@ -22,5 +24,11 @@ struct GraphMarkerConfig {
 /// Edges whose ends name no node and nodes with non-finite positions are left out.
 visualization_msgs::MarkerArray toMarkers(const NavigationGraph& graph,
                                           const GraphMarkerConfig& config);
+
+/// An upright cylinder (a deployment zone, a keep-out) of `diameter_m` and `height_m` centred at
+/// `center`, in `header`'s frame; colour and alpha in [0, 1].
+visualization_msgs::Marker cylinderMarker(const std_msgs::Header& header, const std::string& ns,
+                                          int id, const Vec3d& center, double diameter_m,
+                                          double height_m, const Rgb& color, float alpha);
 
 }  // namespace me
