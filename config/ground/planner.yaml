@@ -44,6 +44,7 @@ deployment:
   hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0
+  approach_min_m: 1.0          # a barrier beyond the elevation map: drive nearer to look first
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -17,6 +17,7 @@ void DeploymentDetectorConfig::validate() const {
   check(hysteresis_cycles, GE, 1, "hysteresis_cycles");
   check(w_commit, GE, 0.0, "w_commit");
   check(commit_radius_m, GT, 0.0, "commit_radius_m");
+  check(approach_min_m, GE, 0.0, "approach_min_m");
 }
 
 const char* decisionName(Decision d) {
@@ -51,6 +52,27 @@ double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
   }
   return best;
 }
+
+/// The last node before p's first critical one whose terrain is mapped (the root when none is).
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p) {
+  const std::size_t critical = p.confidence.first_critical;
+  std::size_t zone = critical == 0 ? 0 : critical - 1;
+  while (zone > 0 && zone < p.terrain_known.size() && !p.terrain_known[zone]) --zone;
+  return zone;
+}
+
+bool barrierObserved(const EvaluatedPath& p) {
+  const std::size_t critical = p.confidence.first_critical;
+  return critical >= p.terrain_known.size() || p.terrain_known[critical];
+}
+
+double lengthTo(const EvaluatedPath& p, std::size_t index) {
+  double len = 0.0;
+  for (std::size_t k = 0; k < index && k + 1 < p.positions.size(); ++k) {
+    len += (p.positions[k + 1] - p.positions[k]).norm();
+  }
+  return len;
+}
 }  // namespace
 
 bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
@@ -65,13 +87,46 @@ bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
                      config_.w_length * p.length_m +
                      (p.positions.empty() ? 0.0 : commitment_.bonusFor(p.positions.back()));
     if (!found || u > out->utility) {
-      *out = DecisionResult{Decision::kExplore, i, 0, {}, u, ""};
+      *out = DecisionResult{};
+      out->decision = Decision::kExplore;
+      out->path_index = i;
+      out->follow_end = p.node_ids.size();
+      out->utility = u;
       std::ostringstream os;
       os << "confident path " << i << ": Pi_C " << p.confidence.confidence
          << " >= " << config_.go_threshold;
       out->reason = os.str();
       found = true;
     }
+  }
+  return found || tryApproach(paths, out);
+}
+
+bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
+                                     DecisionResult* out) const {
+  bool found = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const auto& p = paths[i];
+    if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size() ||
+        barrierObserved(p)) {
+      continue;
+    }
+    const double gain = maxFrontierGain(p, p.confidence.first_critical);
+    const std::size_t end = lastMappedBeforeBarrier(p);
+    if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) continue;
+    if (found && gain <= out->utility) continue;
+    *out = DecisionResult{};
+    out->decision = Decision::kExplore;
+    out->approach = true;
+    out->path_index = i;
+    out->follow_end = end + 1;
+    out->utility = gain;
+    std::ostringstream os;
+    os << "approaching path " << i << " to observe node " << p.node_ids[p.confidence.first_critical]
+       << " (C " << p.node_confidence[p.confidence.first_critical]
+       << ", terrain unknown), frontier gain beyond " << gain;
+    out->reason = os.str();
+    found = true;
   }
   return found;
 }
@@ -83,24 +138,24 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     const auto& p = paths[i];
     if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) continue;
     const std::size_t critical = p.confidence.first_critical;
+    // The zone: the last confident node before the barrier that stands on mapped terrain, so the
+    // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
+    // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
+    // over the pit, and the Husky drove to its edge and stopped there.
+    const std::size_t zone = lastMappedBeforeBarrier(p);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
-    // e.g. a wall's column at a distance, so it is no reason to stop exploring. The robot finds
-    // out when it comes nearer; until then the path is neither followed nor deployed along.
-    if (critical < p.terrain_known.size() && !p.terrain_known[critical]) continue;
+    // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
+    // approaches it to look (tryApproach), unless it is as near as it can get.
+    if (!barrierObserved(p) && lengthTo(p, zone) >= config_.approach_min_m) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;
     DecisionResult r;
     r.decision = Decision::kDeploy;
     r.path_index = i;
-    // The zone: the last confident node before the barrier that stands on mapped terrain, so the
-    // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
-    // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
-    // over the pit, and the Husky drove to its edge and stopped there.
-    std::size_t zone = critical == 0 ? 0 : critical - 1;
-    while (zone > 0 && zone < p.terrain_known.size() && !p.terrain_known[zone]) --zone;
     r.barrier_index = zone;
+    r.follow_end = zone + 1;
     for (std::size_t k = critical; k < p.node_ids.size() && k < p.is_frontier.size(); ++k) {
       if (p.is_frontier[k]) r.frontiers_beyond.push_back(p.node_ids[k]);
     }

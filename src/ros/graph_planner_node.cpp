@@ -250,9 +250,7 @@ std::vector<Vec3d> GraphPlannerNode::publish(const PlanResult& r, const ros::Tim
     path = *r.repositioning;
   } else if (r.decision.decision != Decision::kNoPath && r.decision.path_index < r.paths.size()) {
     const Path3d& p = r.paths[r.decision.path_index].positions;
-    const std::size_t end = r.decision.decision == Decision::kDeploy
-                                ? std::min(p.size(), r.decision.barrier_index + 1)
-                                : p.size();
+    const std::size_t end = std::min(p.size(), r.decision.follow_end);
     path.assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(end));
   }
   // Handed off: the drone has taken over the mission; the carrier holds where it is (an empty

@@ -69,24 +69,46 @@ TEST_F(DetectorTest, TheZoneStandsOnMappedTerrain) {
   EXPECT_EQ(r.barrier_index, 0u);
 }
 
-// A critical node beyond the elevation map (T^g unknown) is no observed barrier: no deployment
-// until the robot has seen the terrain there. This was a false zone in tunnel_junction's hub.
-TEST_F(DetectorTest, AnUnobservedBarrierIsNoDeployment) {
+// A critical node beyond the elevation map (T^g unknown) is no observed barrier: the robot drives
+// along the path to its last mapped node to look, and deploys only once the barrier is mapped or
+// the robot is as near as it can get. This was a false zone in tunnel_junction's hub.
+TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
   const DeploymentDetector d(dc);
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
   paths[0].terrain_known = {true, true, true, true, false, false};
-  EXPECT_EQ(d.decideOnce(paths).decision, Decision::kNoPath);
-  // Another path whose barrier is mapped is still deployed along.
+  auto r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
+  EXPECT_TRUE(r.approach);
+  EXPECT_EQ(r.follow_end, 4u);  // up to node 3, the last mapped one
+  EXPECT_NE(r.reason.find("approaching path 0 to observe node 4"), std::string::npos) << r.reason;
+  // An observed barrier elsewhere does not stop the look: the robot explores while it can.
   paths.push_back(makePath(10, {0.95, 0.9, 0.3, 0.9}, 1.0, eval_));
   paths[1].terrain_known.assign(4, true);
-  const auto r = d.decideOnce(paths);
-  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
-  EXPECT_EQ(r.path_index, 1u);
-  // Once the terrain there is mapped, the first path is a barrier again (and the better one).
+  r = d.decideOnce(paths);
+  EXPECT_EQ(r.decision, Decision::kExplore);
+  EXPECT_EQ(r.path_index, 0u);
+  // Once the terrain there is mapped, the first path is a barrier (and the better one).
   paths[0].terrain_known.assign(6, true);
-  EXPECT_EQ(d.decideOnce(paths).path_index, 0u);
+  r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.path_index, 0u);
+  EXPECT_EQ(r.barrier_index, 3u);
+  EXPECT_EQ(r.follow_end, 4u);
+  // Nothing mapped but the root: the robot cannot get nearer, so the barrier counts as seen.
+  paths[0].terrain_known = {true, false, false, false, false, false};
+  r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.path_index, 0u);
+  EXPECT_EQ(r.barrier_index, 0u);
+  // A confident path is still followed whole.
+  paths.push_back(makePath(20, {0.95, 0.95, 0.96}, 1.0, eval_));
+  r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kExplore);
+  EXPECT_FALSE(r.approach);
+  EXPECT_EQ(r.path_index, 2u);
+  EXPECT_EQ(r.follow_end, 3u);
 }
 
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {

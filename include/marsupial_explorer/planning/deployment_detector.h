@@ -40,6 +40,11 @@ struct DeploymentDetectorConfig {
   //! goal followed last cycle (0.2 = 10 m of path length at w_length 0.02, or 0.4 of Φ)
   double w_commit = 0.2;
   double commit_radius_m = 1.0;  //!< [m], > 0
+  //! A penalized path whose first critical node has unknown terrain (beyond the elevation map) is
+  //! no observed barrier: the robot drives along it to its last node on mapped terrain to look
+  //! (an "approach"), unless that node is nearer than this along the path [m], >= 0; then the
+  //! robot cannot get a better look (the terrain there cannot be observed) and it may deploy.
+  double approach_min_m = 1.0;
   void validate() const;
 };
 
@@ -50,6 +55,10 @@ struct DecisionResult {
   Decision decision = Decision::kNoPath;
   std::size_t path_index = 0;     //!< the path to follow (kExplore) or to deploy along (kDeploy)
   std::size_t barrier_index = 0;  //!< kDeploy: index of the deployment-zone node in that path
+  //! the path's nodes [0, follow_end) are to be driven: the whole path, or up to the zone (kDeploy)
+  //! or to the last mapped node before an unobserved barrier (an approach)
+  std::size_t follow_end = 0;
+  bool approach = false;  //!< kExplore along a penalized path towards its unobserved barrier
   std::vector<NodeId> frontiers_beyond;  //!< kDeploy: frontier nodes past the barrier
   double utility = 0.0;
   std::string reason;
@@ -73,6 +82,7 @@ class DeploymentDetector {
  private:
   DecisionResult updateDecision(const std::vector<EvaluatedPath>& paths);
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
+  bool tryApproach(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDecision(Decision d, const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
 
