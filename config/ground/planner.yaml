@@ -45,6 +45,7 @@ deployment:
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0
   approach_min_m: 1.0          # a barrier beyond the elevation map: drive nearer to look first
+  zone_setback_m: 1.0          # the zone this far before the barrier's node: half a footprint + clearance
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -18,6 +18,7 @@ void DeploymentDetectorConfig::validate() const {
   check(w_commit, GE, 0.0, "w_commit");
   check(commit_radius_m, GT, 0.0, "commit_radius_m");
   check(approach_min_m, GE, 0.0, "approach_min_m");
+  check(zone_setback_m, GE, 0.0, "zone_setback_m");
 }
 
 const char* decisionName(Decision d) {
@@ -53,25 +54,30 @@ double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
   return best;
 }
 
-/// The last node before p's first critical one whose terrain is mapped (the root when none is).
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p) {
-  const std::size_t critical = p.confidence.first_critical;
-  std::size_t zone = critical == 0 ? 0 : critical - 1;
-  while (zone > 0 && zone < p.terrain_known.size() && !p.terrain_known[zone]) --zone;
-  return zone;
-}
-
-bool barrierObserved(const EvaluatedPath& p) {
-  const std::size_t critical = p.confidence.first_critical;
-  return critical >= p.terrain_known.size() || p.terrain_known[critical];
-}
-
 double lengthTo(const EvaluatedPath& p, std::size_t index) {
   double len = 0.0;
   for (std::size_t k = 0; k < index && k + 1 < p.positions.size(); ++k) {
     len += (p.positions[k + 1] - p.positions[k]).norm();
   }
   return len;
+}
+
+/// The last node before p's first critical one whose terrain is mapped and that is at least
+/// `setback_m` of path before it (the root when none is).
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m) {
+  const std::size_t critical = p.confidence.first_critical;
+  const double critical_at = lengthTo(p, critical);
+  std::size_t zone = critical == 0 ? 0 : critical - 1;
+  while (zone > 0 && ((zone < p.terrain_known.size() && !p.terrain_known[zone]) ||
+                      critical_at - lengthTo(p, zone) < setback_m)) {
+    --zone;
+  }
+  return zone;
+}
+
+bool barrierObserved(const EvaluatedPath& p) {
+  const std::size_t critical = p.confidence.first_critical;
+  return critical >= p.terrain_known.size() || p.terrain_known[critical];
 }
 }  // namespace
 
@@ -112,7 +118,7 @@ bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
       continue;
     }
     const double gain = maxFrontierGain(p, p.confidence.first_critical);
-    const std::size_t end = lastMappedBeforeBarrier(p);
+    const std::size_t end = lastMappedBeforeBarrier(p, config_.zone_setback_m);
     if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) continue;
     if (found && gain <= out->utility) continue;
     *out = DecisionResult{};
@@ -142,7 +148,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
     // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
     // over the pit, and the Husky drove to its edge and stopped there.
-    const std::size_t zone = lastMappedBeforeBarrier(p);
+    const std::size_t zone = lastMappedBeforeBarrier(p, config_.zone_setback_m);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot

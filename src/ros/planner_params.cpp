@@ -71,7 +71,8 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/hysteresis_cycles", &d.hysteresis_cycles)
       .optional("deployment/w_commit", &d.w_commit)
       .optional("deployment/commit_radius_m", &d.commit_radius_m)
-      .optional("deployment/approach_min_m", &d.approach_min_m);
+      .optional("deployment/approach_min_m", &d.approach_min_m)
+      .optional("deployment/zone_setback_m", &d.zone_setback_m);
 
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)

@@ -1,6 +1,8 @@
 // The follow / deploy decision and its hysteresis.
 #include "marsupial_explorer/planning/deployment_detector.h"
 
+#include "marsupial_explorer/common/config_check.h"
+
 #include <gtest/gtest.h>
 
 namespace me {
@@ -109,6 +111,29 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   EXPECT_FALSE(r.approach);
   EXPECT_EQ(r.path_index, 2u);
   EXPECT_EQ(r.follow_end, 3u);
+}
+
+// The zone keeps zone_setback_m of path before the first critical node: that node's footprint holds
+// the edge anywhere within half its length, and the parked robot needs room of its own.
+TEST_F(DetectorTest, TheZoneKeepsItsSetbackFromTheBarrier) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  dc.zone_setback_m = 1.0;
+  std::vector<EvaluatedPath> paths = {
+      makePath(0, {0.95, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9, 0.4, 0.9}, 1.3, eval_)};
+  for (std::size_t i = 0; i < paths[0].positions.size(); ++i) {
+    paths[0].positions[i] = Vec3d(0.25 * double(i), 0, 0);  // nodes every 0.25 m
+  }
+  auto r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 3u);  // 1.0 m before node 7
+  EXPECT_EQ(r.follow_end, 4u);
+  dc.zone_setback_m = 0.0;  // the node just before the barrier
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 6u);
+  dc.zone_setback_m = 5.0;  // more than the path: the robot's own place
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 0u);
+  dc.zone_setback_m = -0.1;
+  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
 }
 
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {

@@ -45,6 +45,10 @@ struct DeploymentDetectorConfig {
   //! (an "approach"), unless that node is nearer than this along the path [m], >= 0; then the
   //! robot cannot get a better look (the terrain there cannot be observed) and it may deploy.
   double approach_min_m = 1.0;
+  //! the zone (and an approach's end) keeps at least this much path before the first critical
+  //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
+  //! length, and the robot parked at the zone needs its own half length and clearance from it
+  double zone_setback_m = 1.0;
   void validate() const;
 };
 
