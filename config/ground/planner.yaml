@@ -46,6 +46,7 @@ deployment:
   commit_radius_m: 1.0
   approach_min_m: 1.0          # a barrier beyond the elevation map: drive nearer to look first
   zone_setback_m: 1.0          # the zone this far before the barrier's node: half a footprint + clearance
+  zone_max_unknown: 0.3        # the zone's footprint mostly mapped (not half over an unseen pit floor)
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -19,6 +19,7 @@ void DeploymentDetectorConfig::validate() const {
   check(commit_radius_m, GT, 0.0, "commit_radius_m");
   check(approach_min_m, GE, 0.0, "approach_min_m");
   check(zone_setback_m, GE, 0.0, "zone_setback_m");
+  checkInRange(zone_max_unknown, 0.0, 1.0, "zone_max_unknown");
 }
 
 const char* decisionName(Decision d) {
@@ -62,14 +63,20 @@ double lengthTo(const EvaluatedPath& p, std::size_t index) {
   return len;
 }
 
-/// The last node before p's first critical one whose terrain is mapped and that is at least
-/// `setback_m` of path before it (the root when none is).
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m) {
+bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
+  return (k >= p.terrain_known.size() || p.terrain_known[k]) &&
+         (k >= p.terrain_unknown_fraction.size() || p.terrain_unknown_fraction[k] <= max_unknown);
+}
+
+/// The last node before p's first critical one whose terrain is mapped (at most `max_unknown` of
+/// its footprint unmapped) and that is at least `setback_m` of path before it (else the root).
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m,
+                                    double max_unknown) {
   const std::size_t critical = p.confidence.first_critical;
   const double critical_at = lengthTo(p, critical);
   std::size_t zone = critical == 0 ? 0 : critical - 1;
-  while (zone > 0 && ((zone < p.terrain_known.size() && !p.terrain_known[zone]) ||
-                      critical_at - lengthTo(p, zone) < setback_m)) {
+  while (zone > 0 &&
+         (!mappedEnough(p, zone, max_unknown) || critical_at - lengthTo(p, zone) < setback_m)) {
     --zone;
   }
   return zone;
@@ -118,7 +125,7 @@ bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
       continue;
     }
     const double gain = maxFrontierGain(p, p.confidence.first_critical);
-    const std::size_t end = lastMappedBeforeBarrier(p, config_.zone_setback_m);
+    const std::size_t end = lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
     if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) continue;
     if (found && gain <= out->utility) continue;
     *out = DecisionResult{};
@@ -148,7 +155,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
     // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
     // over the pit, and the Husky drove to its edge and stopped there.
-    const std::size_t zone = lastMappedBeforeBarrier(p, config_.zone_setback_m);
+    const std::size_t zone = lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot

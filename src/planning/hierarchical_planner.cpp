@@ -129,11 +129,13 @@ HierarchicalPlanner::FootprintTrav HierarchicalPlanner::footprintTrav(const Plan
                     bits(pose.yaw)};
   const auto it = footprint_memo_.find(key);
   if (it != footprint_memo_.end()) return it->second;
+  const FootprintStats g =
+      terrain.geometricFootprint(pose, config_.footprint_length_m, config_.footprint_width_m);
   const FootprintTrav t{
-      terrain.geometricFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
-          .trav_avg,
+      g.trav_avg,
       volume.semanticFootprint(pose, config_.footprint_length_m, config_.footprint_width_m)
-          .trav_avg};
+          .trav_avg,
+      g.unknown_fraction};
   footprint_memo_.emplace(key, t);
   return t;
 }
@@ -159,6 +161,7 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
       node.trav_semantic = t.semantic;
       c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
       path->terrain_known.push_back(std::isfinite(node.trav_geometric));
+      path->terrain_unknown_fraction.push_back(t.geometric_unknown);
     } else {
       c = confidence_.nodeConfidence(1.0, 1.0, node.volumetric_gain);  // flight ignores terrain
     }

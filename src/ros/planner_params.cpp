@@ -72,7 +72,8 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/w_commit", &d.w_commit)
       .optional("deployment/commit_radius_m", &d.commit_radius_m)
       .optional("deployment/approach_min_m", &d.approach_min_m)
-      .optional("deployment/zone_setback_m", &d.zone_setback_m);
+      .optional("deployment/zone_setback_m", &d.zone_setback_m)
+      .optional("deployment/zone_max_unknown", &d.zone_max_unknown);
 
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)

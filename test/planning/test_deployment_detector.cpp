@@ -136,6 +136,25 @@ TEST_F(DetectorTest, TheZoneKeepsItsSetbackFromTheBarrier) {
   EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
 }
 
+// A node half over the unseen floor below a pit's rim reads as drivable from its rim half; the
+// zone needs a footprint that is mostly mapped.
+TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  dc.zone_setback_m = 0.0;
+  dc.zone_max_unknown = 0.3;
+  std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
+  paths[0].terrain_known.assign(6, true);
+  paths[0].terrain_unknown_fraction = {0.0, 0.1, 0.2, 0.5, 0.0, 0.0};
+  auto r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 2u);  // not node 3, half unmapped
+  dc.zone_max_unknown = 0.5;
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
+  dc.zone_max_unknown = 1.5;
+  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
+}
+
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;

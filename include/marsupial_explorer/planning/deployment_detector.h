@@ -24,6 +24,8 @@ struct EvaluatedPath {
   //! per node: T^g came from the terrain map (false: unknown terrain, e.g. an unobserved pit
   //! floor, whose C comes from the unknown values). Empty: all known (aerial, tests).
   std::vector<bool> terrain_known;
+  //! per node: the fraction of its footprint's terrain cells with no value (empty: all mapped)
+  std::vector<double> terrain_unknown_fraction;
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)
 };
@@ -49,6 +51,10 @@ struct DeploymentDetectorConfig {
   //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
   //! length, and the robot parked at the zone needs its own half length and clearance from it
   double zone_setback_m = 1.0;
+  //! the zone's footprint has at most this fraction of unmapped terrain cells, in [0, 1]: a node
+  //! half over the unseen floor below a pit's rim reads as drivable from its rim half, and its
+  //! height is filled in from the rim, so the robot would be sent over the edge
+  double zone_max_unknown = 0.3;
   void validate() const;
 };
 

@@ -112,6 +112,7 @@ class HierarchicalPlanner {
   struct FootprintTrav {
     double geometric;
     double semantic;
+    double geometric_unknown;  //!< fraction of the footprint's terrain cells with no value
   };
   struct PoseKey {
     std::uint64_t x, y, z, yaw;  //!< the doubles' bits
