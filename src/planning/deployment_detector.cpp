@@ -70,8 +70,7 @@ bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
 
 /// The last node before p's first critical one whose terrain is mapped (at most `max_unknown` of
 /// its footprint unmapped) and that is at least `setback_m` of path before it (else the root).
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m,
-                                    double max_unknown) {
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m, double max_unknown) {
   const std::size_t critical = p.confidence.first_critical;
   const double critical_at = lengthTo(p, critical);
   std::size_t zone = critical == 0 ? 0 : critical - 1;
@@ -125,7 +124,8 @@ bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
       continue;
     }
     const double gain = maxFrontierGain(p, p.confidence.first_critical);
-    const std::size_t end = lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
+    const std::size_t end =
+        lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
     if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) continue;
     if (found && gain <= out->utility) continue;
     *out = DecisionResult{};
@@ -155,7 +155,8 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
     // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
     // over the pit, and the Husky drove to its edge and stopped there.
-    const std::size_t zone = lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
+    const std::size_t zone =
+        lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
