@@ -213,6 +213,11 @@ void GraphPlannerNode::planCycle() {
   last_timing_ = result.timing;
   ++cycles_;
   status_ = plannerStatusName(result.status);
+  if (status_ != logged_status_ || result.decision.approach != logged_approach_) {
+    ROS_INFO("planner %s: %s", status_.c_str(), result.decision.reason.c_str());
+    logged_status_ = status_;
+    logged_approach_ = result.decision.approach;
+  }
   const std::vector<Vec3d> path = publish(result, now);
   checkStall(result, *pose, path, now);
   maybeHandoff(result, *pose, now);

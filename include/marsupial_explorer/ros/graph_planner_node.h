@@ -87,6 +87,10 @@ class GraphPlannerNode {
   ros::Timer plan_timer_, diagnostics_timer_;
 
   std::string status_ = "waiting";
+
+  std::string logged_status_;  //!< the status (and approach) last logged, to log changes only
+
+  bool logged_approach_ = false;
   std::optional<ZoneId> handed_off_zone_;
   std::uint64_t next_handoff_id_ = 1;
   std::size_t cycles_ = 0, skipped_no_pose_ = 0, skipped_no_terrain_ = 0, skipped_stale_grid_ = 0,
