@@ -44,7 +44,8 @@ deployment:
   hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0
-  approach_min_m: 1.0          # a barrier beyond the elevation map: drive nearer to look first
+  approach_unobserved: false    # true: drive nearer to a barrier beyond the elevation map first
+  approach_min_m: 1.0          #   (no false zones, but any confident path outranks the approach)
   zone_setback_m: 1.0          # the zone this far before the barrier's node: half a footprint + clearance
   zone_max_unknown: 0.3        # the zone's footprint mostly mapped (not half over an unseen pit floor)
 tsdf:

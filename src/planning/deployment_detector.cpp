@@ -116,6 +116,7 @@ bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
 
 bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
                                      DecisionResult* out) const {
+  if (!config_.approach_unobserved) return false;
   bool found = false;
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const auto& p = paths[i];
@@ -161,7 +162,10 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
     // approaches it to look (tryApproach), unless it is as near as it can get.
-    if (!barrierObserved(p) && lengthTo(p, zone) >= config_.approach_min_m) continue;
+    if (config_.approach_unobserved && !barrierObserved(p) &&
+        lengthTo(p, zone) >= config_.approach_min_m) {
+      continue;
+    }
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;

@@ -71,6 +71,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/hysteresis_cycles", &d.hysteresis_cycles)
       .optional("deployment/w_commit", &d.w_commit)
       .optional("deployment/commit_radius_m", &d.commit_radius_m)
+      .optional("deployment/approach_unobserved", &d.approach_unobserved)
       .optional("deployment/approach_min_m", &d.approach_min_m)
       .optional("deployment/zone_setback_m", &d.zone_setback_m)
       .optional("deployment/zone_max_unknown", &d.zone_max_unknown);

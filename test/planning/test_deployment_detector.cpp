@@ -77,10 +77,15 @@ TEST_F(DetectorTest, TheZoneStandsOnMappedTerrain) {
 TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
-  const DeploymentDetector d(dc);
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
   paths[0].terrain_known = {true, true, true, true, false, false};
-  auto r = d.decideOnce(paths);
+  // Off (the default): a deployment along it at once, at its last mapped node.
+  auto r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 3u);
+  dc.approach_unobserved = true;
+  const DeploymentDetector d(dc);
+  r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
   EXPECT_TRUE(r.approach);
   EXPECT_EQ(r.follow_end, 4u);  // up to node 3, the last mapped one

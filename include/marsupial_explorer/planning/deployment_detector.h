@@ -47,6 +47,10 @@ struct DeploymentDetectorConfig {
   //! (an "approach"), unless that node is nearer than this along the path [m], >= 0; then the
   //! robot cannot get a better look (the terrain there cannot be observed) and it may deploy.
   double approach_min_m = 1.0;
+  //! approach unobserved barriers (above) instead of deploying along them at once. Off by default:
+  //! an approach ranks below every confident path, and in stairs_gallery the Husky then left the
+  //! stairs for the pit branch (docs/planner_tuning.md, "A barrier must be observed")
+  bool approach_unobserved = false;
   //! the zone (and an approach's end) keeps at least this much path before the first critical
   //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
   //! length, and the robot parked at the zone needs its own half length and clearance from it
