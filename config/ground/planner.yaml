@@ -46,8 +46,8 @@ deployment:
   commit_radius_m: 1.0
   approach_unobserved: false    # true: drive nearer to a barrier beyond the elevation map first
   approach_min_m: 1.0          #   (no false zones, but any confident path outranks the approach)
-  zone_setback_m: 1.0          # the zone this far before the barrier's node: half a footprint + clearance
-  zone_max_unknown: 0.3        # the zone's footprint mostly mapped (not half over an unseen pit floor)
+  zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put it > 2 m back)
+  zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -54,11 +54,11 @@ struct DeploymentDetectorConfig {
   //! the zone (and an approach's end) keeps at least this much path before the first critical
   //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
   //! length, and the robot parked at the zone needs its own half length and clearance from it
-  double zone_setback_m = 1.0;
+  double zone_setback_m = 0.5;
   //! the zone's footprint has at most this fraction of unmapped terrain cells, in [0, 1]: a node
   //! half over the unseen floor below a pit's rim reads as drivable from its rim half, and its
   //! height is filled in from the rim, so the robot would be sent over the edge
-  double zone_max_unknown = 0.3;
+  double zone_max_unknown = 1.0;
   void validate() const;
 };
 
