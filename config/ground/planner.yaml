@@ -46,7 +46,7 @@ deployment:
   commit_radius_m: 1.0
   approach_unobserved: false    # true: drive nearer to a barrier beyond the elevation map first
   approach_min_m: 1.0          #   (no false zones, but any confident path outranks the approach)
-  zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put it > 2 m back)
+  zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put seed 7's zone 1.47 m back)
   zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
