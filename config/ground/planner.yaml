@@ -44,8 +44,8 @@ deployment:
   hysteresis_cycles: 3         # 1.5 s at 2 Hz: one noisy cycle does not flip the decision
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0
-  approach_unobserved: false    # true: drive nearer to a barrier beyond the elevation map first
-  approach_min_m: 1.0          #   (no false zones, but any confident path outranks the approach)
+  approach_unobserved: true    # drive nearer to a barrier beyond the elevation map before deciding
+  approach_min_m: 1.0          #   (ranked with the confident paths by utility; no false zones)
   zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put seed 7's zone 1.47 m back)
   zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
 tsdf:

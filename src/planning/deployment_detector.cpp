@@ -55,91 +55,131 @@ double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
   return best;
 }
 
+double segmentLength(const EvaluatedPath& p, std::size_t k) {
+  return k + 1 < p.positions.size() ? (p.positions[k + 1] - p.positions[k]).norm() : 0.0;
+}
+
 double lengthTo(const EvaluatedPath& p, std::size_t index) {
   double len = 0.0;
-  for (std::size_t k = 0; k < index && k + 1 < p.positions.size(); ++k) {
-    len += (p.positions[k + 1] - p.positions[k]).norm();
-  }
+  for (std::size_t k = 0; k < index; ++k) len += segmentLength(p, k);
   return len;
 }
 
+/// Node k's terrain is mapped: some of its footprint's cells have a value (T^g is finite), and at
+/// most `max_unknown` of them have none.
 bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
-  return (k >= p.terrain_known.size() || p.terrain_known[k]) &&
-         (k >= p.terrain_unknown_fraction.size() || p.terrain_unknown_fraction[k] <= max_unknown);
+  if (k >= p.terrain_unknown_fraction.size()) return true;
+  const double unknown = p.terrain_unknown_fraction[k];
+  return unknown < 1.0 && unknown <= max_unknown;
 }
 
 /// The last node before p's first critical one whose terrain is mapped (at most `max_unknown` of
 /// its footprint unmapped) and that is at least `setback_m` of path before it (else the root).
 std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m, double max_unknown) {
   const std::size_t critical = p.confidence.first_critical;
-  const double critical_at = lengthTo(p, critical);
-  std::size_t zone = critical == 0 ? 0 : critical - 1;
-  while (zone > 0 &&
-         (!mappedEnough(p, zone, max_unknown) || critical_at - lengthTo(p, zone) < setback_m)) {
+  if (critical == 0) return 0;
+  std::size_t zone = critical - 1;
+  double before = segmentLength(p, zone);  // path from the zone node to the critical one
+  while (zone > 0 && (!mappedEnough(p, zone, max_unknown) || before < setback_m)) {
     --zone;
+    before += segmentLength(p, zone);
   }
   return zone;
 }
 
+/// The first critical node's terrain is mapped at all (T^g is finite there).
 bool barrierObserved(const EvaluatedPath& p) {
   const std::size_t critical = p.confidence.first_critical;
-  return critical >= p.terrain_known.size() || p.terrain_known[critical];
+  return critical >= p.terrain_unknown_fraction.size() ||
+         p.terrain_unknown_fraction[critical] < 1.0;
+}
+
+double meanConfidence(const EvaluatedPath& p, std::size_t end) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < end; ++k) sum += p.node_confidence[k];
+  return end > 0 ? sum / double(end) : 0.0;
 }
 }  // namespace
 
-bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
-                                    DecisionResult* out) const {
-  bool found = false;
-  for (std::size_t i = 0; i < paths.size(); ++i) {
-    const auto& p = paths[i];
-    if (p.confidence.penalized || p.confidence.confidence < config_.go_threshold) continue;
-    const double gain = maxFrontierGain(p, 0);
-    const double u = config_.w_confidence * p.confidence.confidence +
-                     config_.w_gain * (std::isfinite(gain) ? gain : 0.0) -
-                     config_.w_length * p.length_m +
-                     (p.positions.empty() ? 0.0 : commitment_.bonusFor(p.positions.back()));
-    if (!found || u > out->utility) {
-      *out = DecisionResult{};
-      out->decision = Decision::kExplore;
-      out->path_index = i;
-      out->follow_end = p.node_ids.size();
-      out->utility = u;
-      std::ostringstream os;
-      os << "confident path " << i << ": Pi_C " << p.confidence.confidence
-         << " >= " << config_.go_threshold;
-      out->reason = os.str();
-      found = true;
-    }
-  }
-  return found || tryApproach(paths, out);
+double DeploymentDetector::exploreUtility(const EvaluatedPath& p, double confidence,
+                                          double gain) const {
+  return config_.w_confidence * confidence + config_.w_gain * (std::isfinite(gain) ? gain : 0.0) -
+         config_.w_length * p.length_m +
+         (p.positions.empty() ? 0.0 : commitment_.bonusFor(p.positions.back()));
 }
 
-bool DeploymentDetector::tryApproach(const std::vector<EvaluatedPath>& paths,
-                                     DecisionResult* out) const {
-  if (!config_.approach_unobserved) return false;
+bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t i,
+                                            DecisionResult* out) const {
+  if (p.confidence.penalized || p.confidence.confidence < config_.go_threshold) return false;
+  *out = DecisionResult{};
+  out->decision = Decision::kExplore;
+  out->path_index = i;
+  out->follow_end = p.node_ids.size();
+  out->utility = exploreUtility(p, p.confidence.confidence, maxFrontierGain(p, 0));
+  std::ostringstream os;
+  os << "confident path " << i << ": Pi_C " << p.confidence.confidence
+     << " >= " << config_.go_threshold;
+  out->reason = os.str();
+  return true;
+}
+
+bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i,
+                                           DecisionResult* out) const {
+  if (!config_.approach_unobserved || !p.confidence.penalized ||
+      p.confidence.first_critical >= p.node_ids.size() || barrierObserved(p)) {
+    return false;
+  }
+  const double gain = maxFrontierGain(p, p.confidence.first_critical);
+  const std::size_t end =
+      lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
+  if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) return false;
+  *out = DecisionResult{};
+  out->decision = Decision::kExplore;
+  out->approach = true;
+  out->path_index = i;
+  out->follow_end = end + 1;
+  // Ranked as a confident path would be, on the evidence so far: the mean C of all its nodes
+  // (Π_C without the penalty, since the barrier is not observed) and the frontier gain beyond it.
+  out->utility = exploreUtility(p, meanConfidence(p, p.node_confidence.size()), gain);
+  std::ostringstream os;
+  os << "approaching path " << i << " to observe node " << p.node_ids[p.confidence.first_critical]
+     << " (C " << p.node_confidence[p.confidence.first_critical]
+     << ", terrain unknown), frontier gain beyond " << gain;
+  out->reason = os.str();
+  return true;
+}
+
+bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
+                                    DecisionResult* out) const {
+  // The confident paths and the approach the robot is on (its path still ends at the goal it
+  // followed last cycle) compete on utility; another approach is taken only when neither exists.
+  // So the robot does not turn towards an unobserved barrier while it can drive on, and it does
+  // not leave an approach for the first confident path elsewhere (in stairs_gallery, the pit
+  // branch behind the Husky while it drove to look at the stairs).
   bool found = false;
+  bool found_approach = false;
+  DecisionResult candidate;
+  DecisionResult approach;
+  const auto keepBest = [](const DecisionResult& c, DecisionResult* best, bool* have) {
+    if (!*have || c.utility > best->utility) {
+      *best = c;
+      *have = true;
+    }
+  };
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const auto& p = paths[i];
-    if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size() ||
-        barrierObserved(p)) {
-      continue;
+    if (confidentCandidate(p, i, &candidate)) {
+      keepBest(candidate, out, &found);
+    } else if (approachCandidate(p, i, &candidate)) {
+      if (!p.positions.empty() && commitment_.holds(p.positions.back())) {
+        keepBest(candidate, out, &found);
+      } else {
+        keepBest(candidate, &approach, &found_approach);
+      }
     }
-    const double gain = maxFrontierGain(p, p.confidence.first_critical);
-    const std::size_t end =
-        lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
-    if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) continue;
-    if (found && gain <= out->utility) continue;
-    *out = DecisionResult{};
-    out->decision = Decision::kExplore;
-    out->approach = true;
-    out->path_index = i;
-    out->follow_end = end + 1;
-    out->utility = gain;
-    std::ostringstream os;
-    os << "approaching path " << i << " to observe node " << p.node_ids[p.confidence.first_critical]
-       << " (C " << p.node_confidence[p.confidence.first_critical]
-       << ", terrain unknown), frontier gain beyond " << gain;
-    out->reason = os.str();
+  }
+  if (!found && found_approach) {
+    *out = approach;
     found = true;
   }
   return found;
@@ -161,7 +201,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
-    // approaches it to look (tryApproach), unless it is as near as it can get.
+    // approaches it to look (approachCandidate), unless it is as near as it can get.
     if (config_.approach_unobserved && !barrierObserved(p) &&
         lengthTo(p, zone) >= config_.approach_min_m) {
       continue;
@@ -180,8 +220,8 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     r.utility = gain;
     std::ostringstream os;
     os << "path " << i << " penalized at node " << p.node_ids[critical] << " (C "
-       << p.node_confidence[critical] << "), frontier gain beyond " << gain << " >= phi_deploy "
-       << config_.phi_deploy;
+       << p.node_confidence[critical] << (barrierObserved(p) ? "" : ", terrain unknown")
+       << "), frontier gain beyond " << gain << " >= phi_deploy " << config_.phi_deploy;
     r.reason = os.str();
     *out = r;
     found = true;

@@ -160,7 +160,6 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
       node.trav_geometric = t.geometric;
       node.trav_semantic = t.semantic;
       c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
-      path->terrain_known.push_back(std::isfinite(node.trav_geometric));
       path->terrain_unknown_fraction.push_back(t.geometric_unknown);
     } else {
       c = confidence_.nodeConfidence(1.0, 1.0, node.volumetric_gain);  // flight ignores terrain

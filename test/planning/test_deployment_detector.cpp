@@ -57,16 +57,16 @@ TEST_F(DetectorTest, TheZoneStandsOnMappedTerrain) {
   dc.phi_deploy = 0.8;
   const DeploymentDetector d(dc);
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
-  paths[0].terrain_known = {true, true, false, false, true, true};
+  paths[0].terrain_unknown_fraction = {0.0, 0.0, 1.0, 1.0, 0.0, 0.0};
   auto r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 1u);  // not node 3 over the unknown floor
   // Known terrain all the way: the node just before the barrier, as before.
-  paths[0].terrain_known.assign(6, true);
+  paths[0].terrain_unknown_fraction.assign(6, 0.0);
   r = d.decideOnce(paths);
   EXPECT_EQ(r.barrier_index, 3u);
   // Nothing known before the barrier but the root: the robot's own place.
-  paths[0].terrain_known = {true, false, false, false, true, false};
+  paths[0].terrain_unknown_fraction = {0.0, 1.0, 1.0, 1.0, 0.0, 1.0};
   r = d.decideOnce(paths);
   EXPECT_EQ(r.barrier_index, 0u);
 }
@@ -78,12 +78,14 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
-  paths[0].terrain_known = {true, true, true, true, false, false};
-  // Off (the default): a deployment along it at once, at its last mapped node.
+  paths[0].terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
+  // Off: a deployment along it at once, at its last mapped node.
+  dc.approach_unobserved = false;
   auto r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 3u);
-  dc.approach_unobserved = true;
+  dc.approach_unobserved = true;  // the default
+  EXPECT_TRUE(DeploymentDetectorConfig{}.approach_unobserved);
   const DeploymentDetector d(dc);
   r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
@@ -92,19 +94,19 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   EXPECT_NE(r.reason.find("approaching path 0 to observe node 4"), std::string::npos) << r.reason;
   // An observed barrier elsewhere does not stop the look: the robot explores while it can.
   paths.push_back(makePath(10, {0.95, 0.9, 0.3, 0.9}, 1.0, eval_));
-  paths[1].terrain_known.assign(4, true);
+  paths[1].terrain_unknown_fraction.assign(4, 0.0);
   r = d.decideOnce(paths);
   EXPECT_EQ(r.decision, Decision::kExplore);
   EXPECT_EQ(r.path_index, 0u);
   // Once the terrain there is mapped, the first path is a barrier (and the better one).
-  paths[0].terrain_known.assign(6, true);
+  paths[0].terrain_unknown_fraction.assign(6, 0.0);
   r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.path_index, 0u);
   EXPECT_EQ(r.barrier_index, 3u);
   EXPECT_EQ(r.follow_end, 4u);
   // Nothing mapped but the root: the robot cannot get nearer, so the barrier counts as seen.
-  paths[0].terrain_known = {true, false, false, false, false, false};
+  paths[0].terrain_unknown_fraction = {0.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.path_index, 0u);
@@ -116,6 +118,39 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   EXPECT_FALSE(r.approach);
   EXPECT_EQ(r.path_index, 2u);
   EXPECT_EQ(r.follow_end, 3u);
+}
+
+// An approach is taken when no path is confident. Once the robot is on it, it competes with the
+// confident paths on utility: a valuable barrier ahead is not left for the first confident path
+// elsewhere (in stairs_gallery, the pit branch behind the Husky), but a much better one wins.
+TEST_F(DetectorTest, TheApproachBeingFollowedCompetesWithConfidentPaths) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  // Path 0: critical node 4 unmapped, frontier gain 1.3 beyond it, 5 m long; mean C 0.8767.
+  const EvaluatedPath approach = [&] {
+    EvaluatedPath p = makePath(0, {0.99, 0.99, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_);
+    p.terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
+    return p;
+  }();
+  // Path 1: confident, to a poor frontier: 4·0.99 + 0.5·0.2 − 0.02·2 = 4.02.
+  const EvaluatedPath poor = makePath(10, {0.99, 0.99, 0.99}, 0.2, eval_);
+  // Path 2: confident, to as good a frontier, 2 m long: 4·0.99 + 0.5·1.3 − 0.02·2 = 4.57.
+  const EvaluatedPath good = makePath(20, {0.99, 0.99, 0.99}, 1.3, eval_);
+  // Not on it yet: any confident path comes first.
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce({approach, poor}).path_index, 1u);
+  DeploymentDetector d(dc);
+  auto r = d.update({approach});
+  ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
+  EXPECT_TRUE(r.approach);
+  // On it: 4·0.8767 + 0.5·1.3 − 0.02·5 + w_commit 0.2 = 4.2567 beats the poor path...
+  r = d.update({approach, poor});
+  EXPECT_TRUE(r.approach);
+  EXPECT_EQ(r.path_index, 0u);
+  EXPECT_NEAR(r.utility, 4.0 * 5.26 / 6.0 + 0.65 - 0.1 + 0.2, 1e-9);
+  // ...but not the good one.
+  r = d.update({approach, poor, good});
+  EXPECT_FALSE(r.approach);
+  EXPECT_EQ(r.path_index, 2u);
 }
 
 // The zone keeps zone_setback_m of path before the first critical node: that node's footprint holds
@@ -149,7 +184,6 @@ TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
   dc.zone_setback_m = 0.0;
   dc.zone_max_unknown = 0.3;
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
-  paths[0].terrain_known.assign(6, true);
   paths[0].terrain_unknown_fraction = {0.0, 0.1, 0.2, 0.5, 0.0, 0.0};
   auto r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;

@@ -21,10 +21,9 @@ struct EvaluatedPath {
   std::vector<double> node_confidence;  //!< C(n) per node (eq. 7)
   std::vector<double> node_gain;        //!< Φ(n) per node (eq. 6)
   std::vector<bool> is_frontier;        //!< Φ(n) > Φ_min per node
-  //! per node: T^g came from the terrain map (false: unknown terrain, e.g. an unobserved pit
-  //! floor, whose C comes from the unknown values). Empty: all known (aerial, tests).
-  std::vector<bool> terrain_known;
-  //! per node: the fraction of its footprint's terrain cells with no value (empty: all mapped)
+  //! per node: the fraction of its footprint's terrain cells with no value. 1: T^g is unknown
+  //! (e.g. an unobserved pit floor, or beyond the elevation map), and C comes from the unknown
+  //! values. Empty: all mapped (aerial, tests).
   std::vector<double> terrain_unknown_fraction;
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)
@@ -47,10 +46,12 @@ struct DeploymentDetectorConfig {
   //! (an "approach"), unless that node is nearer than this along the path [m], >= 0; then the
   //! robot cannot get a better look (the terrain there cannot be observed) and it may deploy.
   double approach_min_m = 1.0;
-  //! approach unobserved barriers (above) instead of deploying along them at once. Off by default:
-  //! an approach ranks below every confident path, and in stairs_gallery the Husky then left the
-  //! stairs for the pit branch (docs/planner_tuning.md, "A barrier must be observed")
-  bool approach_unobserved = false;
+  //! approach unobserved barriers (above) instead of deploying along them at once. An approach is
+  //! taken when no path is confident; once the robot is on it, it competes with the confident
+  //! paths on their utility (with the path's unpenalized mean C as its Π_C, the frontier gain
+  //! beyond the barrier as its Φ, and the goal commitment) (docs/planner_tuning.md, "A barrier
+  //! must be observed")
+  bool approach_unobserved = true;
   //! the zone (and an approach's end) keeps at least this much path before the first critical
   //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
   //! length, and the robot parked at the zone needs its own half length and clearance from it
@@ -95,8 +96,15 @@ class DeploymentDetector {
 
  private:
   DecisionResult updateDecision(const std::vector<EvaluatedPath>& paths);
+  /// utility of driving along p: w_confidence·confidence + w_gain·gain − w_length·length_m, plus
+  /// the goal commitment's bonus for its end
+  double exploreUtility(const EvaluatedPath& p, double confidence, double gain) const;
+  /// p (the i-th path) as a confident path to follow whole, or as an approach to its unobserved
+  /// barrier; false if it is neither
+  bool confidentCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
+  bool approachCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
+  /// the best of the confident paths and the approach being followed; else the best approach
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
-  bool tryApproach(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDecision(Decision d, const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
 

@@ -15,9 +15,9 @@ struct GoalCommitment {
   double bonus = 0.0;         //!< utility added to a path ending within radius_m of the goal
   double radius_m = 0.0;
 
-  double bonusFor(const Vec3d& path_end) const {
-    return goal && (path_end - *goal).norm() <= radius_m ? bonus : 0.0;
-  }
+  /// a path ending here still leads to the goal
+  bool holds(const Vec3d& path_end) const { return goal && (path_end - *goal).norm() <= radius_m; }
+  double bonusFor(const Vec3d& path_end) const { return holds(path_end) ? bonus : 0.0; }
 };
 
 }  // namespace me
