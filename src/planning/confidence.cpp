@@ -42,8 +42,8 @@ PathConfidence ConfidenceEvaluator::pathConfidence(
     }
   }
   out.penalized = out.first_critical != PathConfidence::kNone;
-  out.confidence = sum / static_cast<double>(node_confidences.size());
-  if (out.penalized) out.confidence *= std::exp(-config_.lambda);
+  out.mean = sum / static_cast<double>(node_confidences.size());
+  out.confidence = out.penalized ? out.mean * std::exp(-config_.lambda) : out.mean;
   return out;
 }
 

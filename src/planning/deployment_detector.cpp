@@ -93,13 +93,12 @@ bool barrierObserved(const EvaluatedPath& p) {
   return critical >= p.terrain_unknown_fraction.size() ||
          p.terrain_unknown_fraction[critical] < 1.0;
 }
-
-double meanConfidence(const EvaluatedPath& p, std::size_t end) {
-  double sum = 0.0;
-  for (std::size_t k = 0; k < end; ++k) sum += p.node_confidence[k];
-  return end > 0 ? sum / double(end) : 0.0;
-}
 }  // namespace
+
+bool DeploymentDetector::mustApproach(const EvaluatedPath& p, std::size_t zone) const {
+  return config_.approach_unobserved && !barrierObserved(p) &&
+         lengthTo(p, zone) >= config_.approach_min_m;
+}
 
 double DeploymentDetector::exploreUtility(const EvaluatedPath& p, double confidence,
                                           double gain) const {
@@ -125,14 +124,12 @@ bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t 
 
 bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i,
                                            DecisionResult* out) const {
-  if (!config_.approach_unobserved || !p.confidence.penalized ||
-      p.confidence.first_critical >= p.node_ids.size() || barrierObserved(p)) {
-    return false;
-  }
-  const double gain = maxFrontierGain(p, p.confidence.first_critical);
+  if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) return false;
   const std::size_t end =
       lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
-  if (!(gain >= config_.phi_deploy) || lengthTo(p, end) < config_.approach_min_m) return false;
+  if (!mustApproach(p, end)) return false;
+  const double gain = maxFrontierGain(p, p.confidence.first_critical);
+  if (!(gain >= config_.phi_deploy)) return false;
   *out = DecisionResult{};
   out->decision = Decision::kExplore;
   out->approach = true;
@@ -140,7 +137,7 @@ bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i
   out->follow_end = end + 1;
   // Ranked as a confident path would be, on the evidence so far: the mean C of all its nodes
   // (Π_C without the penalty, since the barrier is not observed) and the frontier gain beyond it.
-  out->utility = exploreUtility(p, meanConfidence(p, p.node_confidence.size()), gain);
+  out->utility = exploreUtility(p, p.confidence.mean, gain);
   std::ostringstream os;
   os << "approaching path " << i << " to observe node " << p.node_ids[p.confidence.first_critical]
      << " (C " << p.node_confidence[p.confidence.first_critical]
@@ -202,10 +199,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
     // approaches it to look (approachCandidate), unless it is as near as it can get.
-    if (config_.approach_unobserved && !barrierObserved(p) &&
-        lengthTo(p, zone) >= config_.approach_min_m) {
-      continue;
-    }
+    if (mustApproach(p, zone)) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;

@@ -169,7 +169,7 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
   }
   path->confidence = config_.mode == PlannerMode::kGround
                          ? confidence_.pathConfidence(path->node_confidence)
-                         : PathConfidence{1.0, false, PathConfidence::kNone};
+                         : PathConfidence{1.0, false, PathConfidence::kNone, 1.0};
 }
 
 void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume,

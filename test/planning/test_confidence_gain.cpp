@@ -40,6 +40,8 @@ TEST(Confidence, PathConfidenceIsEq8WithPenalty) {
   EXPECT_TRUE(bad.penalized);
   EXPECT_EQ(bad.first_critical, 2u);  // C <= C_crit: equality is critical
   EXPECT_DOUBLE_EQ(bad.confidence, std::exp(-2.0) * (0.9 + 0.8 + 0.7 + 0.2 + 0.9) / 5.0);
+  EXPECT_DOUBLE_EQ(bad.mean, (0.9 + 0.8 + 0.7 + 0.2 + 0.9) / 5.0);  // before the penalty
+  EXPECT_DOUBLE_EQ(ok.mean, ok.confidence);
   const auto nan = e.pathConfidence({0.9, std::nan("")});
   EXPECT_TRUE(nan.penalized);
   EXPECT_EQ(nan.first_critical, 1u);

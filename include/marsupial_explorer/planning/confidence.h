@@ -36,6 +36,7 @@ struct PathConfidence {
   //! index of the first node with C(n) <= c_crit, or kNone
   std::size_t first_critical = kNone;
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  double mean = 0.0;  //!< mean C(n): Π_C before the penalty
 };
 
 class ConfidenceEvaluator {

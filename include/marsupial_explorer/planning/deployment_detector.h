@@ -103,6 +103,9 @@ class DeploymentDetector {
   /// barrier; false if it is neither
   bool confidentCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
   bool approachCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
+  /// p's first critical node is unobserved and the robot can get nearer (its zone, the last
+  /// mapped node before it, is at least approach_min_m along p): approach it, do not deploy
+  bool mustApproach(const EvaluatedPath& p, std::size_t zone) const;
   /// the best of the confident paths and the approach being followed; else the best approach
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
