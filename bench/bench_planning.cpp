@@ -3,7 +3,8 @@
 // real map adapters): G_L, gains, Dijkstra, G_PW, DTW clustering, confidence. Between cycles a scan
 // update changes the layer (see ScanUpdate) and marks its blocks changed. Baseline in the same run:
 // brute-force neighbour search, no gain cache and no map memo. Stage times are counters (ms, mean
-// per cycle). Run: bench_planning --benchmark_repetitions=3 (Release, one core).
+// per cycle). The FineTerrain pair plans on the mission's 0.04 m grid with and without the
+// floor-level edge check. Run: bench_planning --benchmark_repetitions=3 (Release, one core).
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
@@ -35,10 +36,26 @@ struct Maps {
   me::Layer layer;           //!< observed within 13 m: the whole 20 m box, frontiers beyond it
   me::Layer layer_advanced;  //!< the same, observed within 13.4 m (the frontier one scan later)
   me::GridTerrainMap terrain;
+  //! the mission's elevation map: 10 m × 10 m at 0.04 m (config/ground/elevation.yaml), the walls
+  //! 1 m high as the elevation node maps them (its height band), so the floor check has work
+  me::GridTerrainMap terrain_fine;
   Maps()
       : layer(world(13.0).layer()),
         layer_advanced(world(13.4).layer()),
-        terrain(world(13.0).grid(10.0, 0.1)) {}
+        terrain(world(13.0).grid(10.0, 0.1)),
+        terrain_fine(withWalls(world(13.0), 5.0, 0.04)) {}
+
+  static me::TraversabilityGrid withWalls(const me::test::CorridorTsdfWorld& w, double extent_m,
+                                          double resolution_m) {
+    me::TraversabilityGrid g = w.grid(extent_m, resolution_m);
+    for (int iy = 0; iy < g.geometry.size_y; ++iy) {
+      for (int ix = 0; ix < g.geometry.size_x; ++ix) {
+        const me::Vec2d c = g.geometry.cellCenter(ix, iy);
+        if (w.wallDistance(c.x(), c.y()) <= 0.0) g.elevation[g.index(ix, iy)] = 1.0f;
+      }
+    }
+    return g;
+  }
 };
 
 const Maps& maps() {
@@ -152,16 +169,21 @@ std::vector<me::Vec3i> unique(std::vector<me::Vec3i> blocks) {
   return out;
 }
 
-void planningCycle(benchmark::State& state, bool baseline, bool frontier) {
+/// `fine_terrain`: the planner reads the 0.04 m grid; `floor`: the floor-level edge check on.
+void planningCycle(benchmark::State& state, bool baseline, bool frontier, bool fine_terrain = false,
+                   bool floor = true) {
   const Maps& m = maps();
   me::Layer layer(m.layer);
   ScanUpdate scan(m, &layer, frontier);
   me::TsdfVolumetricMap volume(layer, volumeConfig(baseline));
-  me::HierarchicalPlanner planner(config(baseline));
+  me::HierarchicalPlannerConfig c = config(baseline);
+  if (!floor) c.local_graph.floor.radius_m = 0.0;
+  me::HierarchicalPlanner planner(c);
+  const me::GridTerrainMap& terrain = fine_terrain ? m.terrain_fine : m.terrain;
   const me::PlanarPose robot{me::Vec3d(0.0, 0.0, 0.4), 0.0};
   std::vector<me::Vec3i> changed;
   int k = 0;
-  planner.plan(robot, &m.terrain, volume);  // warm: the first cycle of a mission fills the caches
+  planner.plan(robot, &terrain, volume);  // warm: the first cycle of a mission fills the caches
   me::PlannerTiming sum;
   std::size_t nodes = 0, paths = 0, cycles = 0, marked = 0;
   const auto hits0 = planner.gainEvaluator().cacheHits();
@@ -177,7 +199,7 @@ void planningCycle(benchmark::State& state, bool baseline, bool frontier) {
     const double t0 = threadCpuS();
     volume.markChanged(changed);  // the planner's side of a block update
     mark_s += threadCpuS() - t0;
-    const me::PlanResult r = planner.plan(robot, &m.terrain, volume);
+    const me::PlanResult r = planner.plan(robot, &terrain, volume);
     benchmark::DoNotOptimize(r.decision.utility);
     sum.local_graph_s += r.timing.local_graph_s;
     sum.gains_s += r.timing.gains_s;
@@ -296,7 +318,16 @@ void BM_PlanningCycleFrontierScan(benchmark::State& state) { planningCycle(state
 void BM_PlanningCycleFrontierScanBaseline(benchmark::State& state) {
   planningCycle(state, true, true);
 }
+// The floor-level edge check's cost on the mission's terrain grid (0.04 m), with and without it.
+void BM_PlanningCycleFineTerrain(benchmark::State& state) {
+  planningCycle(state, false, false, true, true);
+}
+void BM_PlanningCycleFineTerrainNoFloorCheck(benchmark::State& state) {
+  planningCycle(state, false, false, true, false);
+}
 BENCHMARK(BM_PlanningCycle)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PlanningCycleFineTerrain)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PlanningCycleFineTerrainNoFloorCheck)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFrontierScan)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFrontierScanBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);

@@ -34,13 +34,17 @@ install(TARGETS me_planning
 # The planner's map adapters over the elevation grid and the TSDF (both ROS-free).
 if(TARGET me_elevation AND TARGET me_tsdf)
   add_library(me_planning_maps
+    src/planning/floor_rise_index.cpp
     src/planning/grid_terrain_map.cpp
     src/planning/tsdf_volumetric_map.cpp)
-  target_link_libraries(me_planning_maps PUBLIC me_planning me_elevation me_tsdf)
+  target_link_libraries(me_planning_maps PUBLIC me_planning me_elevation me_tsdf
+    PRIVATE ${OpenCV_LIBS})
+  target_include_directories(me_planning_maps SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS me_planning_maps
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-  me_add_gtest(test_planning_maps test/planning/test_map_adapters.cpp LIBS me_planning_maps)
+  me_add_gtest(test_planning_maps test/planning/test_map_adapters.cpp
+    test/planning/test_floor_clearance.cpp LIBS me_planning_maps)
   # The planner on maps built from simulated scans (issue 7's three worlds, 10 seeds each).
   if(TARGET me_sim)
     me_add_gtest(test_planner_sim test/planning/test_planner_sim.cpp LIBS me_planning_maps me_sim)

@@ -26,6 +26,9 @@ local_graph:
   max_nodes: 600
   node_height_m: 0.6           # body centre above the terrain (Husky 0.39 m tall + clearance)
   collision_radius_m: 0.45     # the Husky half-width 0.335 + margin (mission_sim keeps a 0.385 m disc clear)
+  floor_radius_m: 0.55         # footprint swept at the floor: mission_sim's 0.385 m disc + the diagonal cell (0.14 m) it keeps from a wall or step
+  floor_max_rise_m: 0.25       # terrain this far above the floor under the edge is in the way (a rock, a wall's foot)
+  floor_min_trav: 0.5          # beside a part of the edge on T^g below this (stairs), the confidence decides
 gain:
   range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
   phi_min: 0.35                # frontier: about a third of the frustum unknown (planner_tuning.md)

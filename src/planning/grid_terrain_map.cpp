@@ -44,4 +44,68 @@ FootprintStats GridTerrainMap::geometricFootprint(const PlanarPose& pose, double
   return query_.query(viewOf(grid_, grid_.traversability), p, length_m, width_m);
 }
 
+float GridTerrainMap::cellValue(const std::vector<float>& layer, const Vec2d& p) const {
+  const GridGeometry& g = grid_.geometry;
+  const double fx = std::floor((p.x() - g.origin_m.x()) / g.resolution_m);
+  const double fy = std::floor((p.y() - g.origin_m.y()) / g.resolution_m);
+  if (!(fx >= 0 && fy >= 0 && fx < g.size_x && fy < g.size_y)) return kUnknownF;
+  return layer[grid_.index(static_cast<int>(fx), static_cast<int>(fy))];
+}
+
+std::shared_ptr<const FloorRiseIndex> GridTerrainMap::floorIndex(const FloorClearance& c) const {
+  const std::lock_guard<std::mutex> lock(floor_mutex_);
+  if (!floor_index_ || floor_index_->radiusM() != c.radius_m ||
+      floor_index_->maxRiseM() != c.max_rise_m) {
+    floor_index_ =
+        std::make_shared<const FloorRiseIndex>(grid_, gap_cells_, c.radius_m, c.max_rise_m);
+  }
+  return floor_index_;
+}
+
+bool GridTerrainMap::floorObstructed(const Vec3d& a, const Vec3d& b, const FloorClearance& c,
+                                     bool leaving_a) const {
+  const GridGeometry& g = grid_.geometry;
+  if (!a.allFinite() || !b.allFinite() || !(c.radius_m > 0.0)) return false;
+  // The cells of the segment's bounding box grown by the radius, clipped to the grid.
+  const auto cellRange = [&](double lo, double hi, double origin, int size) {
+    const double first = std::floor((lo - c.radius_m - origin) / g.resolution_m);
+    const double last = std::floor((hi + c.radius_m - origin) / g.resolution_m);
+    return std::make_pair(static_cast<int>(std::max(first, 0.0)),
+                          static_cast<int>(std::min(last, size - 1.0)));
+  };
+  const auto [x0, x1] =
+      cellRange(std::min(a.x(), b.x()), std::max(a.x(), b.x()), g.origin_m.x(), g.size_x);
+  const auto [y0, y1] =
+      cellRange(std::min(a.y(), b.y()), std::max(a.y(), b.y()), g.origin_m.y(), g.size_y);
+  if (x0 > x1 || y0 > y1) return false;  // off the grid
+  const std::shared_ptr<const FloorRiseIndex> index = floorIndex(c);
+  if (!index->anyFlagged(x0, x1, y0, y1)) return false;  // open floor: nothing can rise enough
+
+  const Vec2d a2 = a.head<2>(), d = b.head<2>() - a2;
+  const double len2 = d.squaredNorm(), r2 = c.radius_m * c.radius_m;
+  for (int iy = y0; iy <= y1; ++iy) {
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (!index->flagged(ix, iy)) continue;
+      const Vec2d cell = g.cellCenter(ix, iy);
+      const double t = len2 > 0.0 ? std::clamp((cell - a2).dot(d) / len2, 0.0, 1.0) : 0.0;
+      const Vec2d nearest = a2 + t * d;
+      const double dist2 = (cell - nearest).squaredNorm();
+      if (dist2 > r2) continue;
+      // A robot by the rock leaves it: the segment never comes closer to the cell than a does.
+      if (leaving_a && (cell - a2).squaredNorm() <= r2 + 1e-12 &&
+          dist2 >= (cell - a2).squaredNorm() - 1e-12) {
+        continue;
+      }
+      // The floor under the nearest point is what the cell rises above.
+      const std::optional<double> under = groundHeight(nearest.x(), nearest.y(), 0.0);
+      const double e = grid_.origin_z_m + grid_.elevation[grid_.index(ix, iy)];
+      if (!under || e - *under <= c.max_rise_m) continue;
+      const float trav = cellValue(grid_.traversability, nearest);
+      if (std::isfinite(trav) && trav < c.min_trav) continue;  // a barrier on the edge itself
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace me

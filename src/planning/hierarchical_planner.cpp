@@ -73,6 +73,7 @@ HierarchicalPlanner::HierarchicalPlanner(const HierarchicalPlannerConfig& config
 
 IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
                                                 const std::vector<std::size_t>& frontiers,
+                                                const TerrainMap* terrain,
                                                 const VolumetricMap& volume,
                                                 std::vector<std::size_t>* pw_frontiers) {
   const ShortestPathTree tree = shortestPaths(local.graph, 0);
@@ -105,7 +106,9 @@ IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
   for (std::size_t i = 0; i < positions.size(); ++i) {
     for (std::size_t j : index.radiusSearch(positions[i], config_.shortcut_radius_m, 32)) {
       if (j == i || !edges.insert(pairKey(i, j)).second) continue;
-      if (local_builder_.edgeAllowed(positions[i], positions[j], volume)) pw.addEdge(i, j);
+      if (local_builder_.edgeAllowed(positions[i], positions[j], terrain, volume)) {
+        pw.addEdge(i, j);
+      }
     }
   }
   return pw;
@@ -306,7 +309,9 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
 
   const ScopedTimer pw_timer(nullptr);
   std::vector<std::size_t> pw_frontiers;
-  r.pathways = buildPathways(r.local, frontiers, volume, &pw_frontiers);
+  r.pathways =
+      buildPathways(r.local, frontiers, config_.mode == PlannerMode::kGround ? terrain : nullptr,
+                    volume, &pw_frontiers);
   const ShortestPathTree pw_tree = shortestPaths(r.pathways.graph, 0);
   std::vector<std::vector<std::size_t>> pw_paths;
   std::vector<Path3d> shapes;

@@ -22,6 +22,9 @@ void LocalGraphConfig::validate() const {
   check(collision_radius_m, GT, 0.0, "collision_radius_m");
   check(node_height_m, GT, 0.0, "node_height_m");
   checkInRange(max_edge_slope_rad, 0.0, M_PI / 2, "max_edge_slope_rad");
+  check(floor.radius_m, GE, 0.0, "floor_radius_m");
+  check(floor.max_rise_m, GT, 0.0, "floor_max_rise_m");
+  checkInRange(floor.min_trav, 0.0, 1.0, "floor_min_trav");
 }
 
 LocalGraphBuilder::LocalGraphBuilder(const LocalGraphConfig& config)
@@ -52,9 +55,19 @@ bool LocalGraphBuilder::sample(const PlanarPose& robot, const TerrainMap* terrai
   return !insideAny(keep_outs_, *out) && volume.isFree(*out, config_.collision_radius_m);
 }
 
-bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b,
+bool LocalGraphBuilder::edgeAllowed(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain,
                                     const VolumetricMap& volume) const {
-  return !crossesAny(keep_outs_, a, b) && edgeClear(a, b, volume);
+  return !crossesAny(keep_outs_, a, b) && floorClear(a, b, terrain, false) &&
+         edgeClear(a, b, volume);
+}
+
+bool LocalGraphBuilder::floorClear(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain,
+                                   bool from_root) const {
+  if (config_.mode != PlannerMode::kGround || terrain == nullptr || config_.floor.radius_m <= 0.0) {
+    return true;
+  }
+  const Vec3d down(0.0, 0.0, config_.node_height_m);
+  return !terrain->floorObstructed(a - down, b - down, config_.floor, from_root);
 }
 
 bool LocalGraphBuilder::edgeClear(const Vec3d& a, const Vec3d& b,
@@ -67,11 +80,13 @@ bool LocalGraphBuilder::edgeClear(const Vec3d& a, const Vec3d& b,
 }
 
 bool LocalGraphBuilder::rootEdgeAllowed(const Vec3d& root, const Vec3d& b,
+                                        const TerrainMap* terrain,
                                         const VolumetricMap& volume) const {
   // A keep-out the robot already stands in does not hold it there; the others do.
   for (const KeepOut& k : keep_outs_) {
     if (!k.contains(root) && k.intersects(root, b)) return false;
   }
+  if (!floorClear(root, b, terrain, true)) return false;
   if (edgeClear(root, b, volume)) return true;
   const double r = config_.collision_radius_m;
   // The root is clear: the edge itself collides. Otherwise (the robot was pushed or turned into a
@@ -153,9 +168,9 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
       const std::uint64_t pair =
           (static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j);
       if (!tried.insert(pair).second) continue;
-      const bool allowed = i == 0   ? rootEdgeAllowed(positions[0], positions[j], volume)
-                           : j == 0 ? rootEdgeAllowed(positions[0], positions[i], volume)
-                                    : edgeAllowed(positions[i], positions[j], volume);
+      const bool allowed = i == 0   ? rootEdgeAllowed(positions[0], positions[j], terrain, volume)
+                           : j == 0 ? rootEdgeAllowed(positions[0], positions[i], terrain, volume)
+                                    : edgeAllowed(positions[i], positions[j], terrain, volume);
       if (allowed) g.addEdge(i, j);
     }
   }

@@ -5,7 +5,11 @@
 
 #include "marsupial_explorer/common/traversability_grid.h"
 #include "marsupial_explorer/elevation/footprint_query.h"
+#include "marsupial_explorer/planning/floor_rise_index.h"
 #include "marsupial_explorer/planning/map_interfaces.h"
+
+#include <memory>
+#include <mutex>
 
 namespace me {
 
@@ -21,12 +25,26 @@ class GridTerrainMap : public TerrainMap {
   std::optional<double> groundHeight(double x, double y, double z_hint) const override;
   FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
                                     double width_m) const override;
+  /// The known cells whose centres lie within the radius of the segment's projection: a cell
+  /// counts when it rises above the floor under its nearest point (groundHeight there; where
+  /// that is unknown, e.g. over a pit, the cell is not counted) and T^g of that point's cell is
+  /// not below c.min_trav (unknown T^g counts as drivable). Only the cells a FloorRiseIndex flags
+  /// are looked at; the index is built at the first call for c's radius and rise (and again if
+  /// they change).
+  bool floorObstructed(const Vec3d& a, const Vec3d& b, const FloorClearance& c,
+                       bool leaving_a) const override;
   const TraversabilityGrid& grid() const { return grid_; }
 
  private:
+  /// The value of `layer` at the cell containing p; NaN outside the grid.
+  float cellValue(const std::vector<float>& layer, const Vec2d& p) const;
+  std::shared_ptr<const FloorRiseIndex> floorIndex(const FloorClearance& c) const;
+
   TraversabilityGrid grid_;
   FootprintQuery query_;
   int gap_cells_ = 0;
+  mutable std::mutex floor_mutex_;  //!< guards floor_index_
+  mutable std::shared_ptr<const FloorRiseIndex> floor_index_;
 };
 
 }  // namespace me

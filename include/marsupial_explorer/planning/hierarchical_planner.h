@@ -91,7 +91,8 @@ class HierarchicalPlanner {
 
  private:
   IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
-                             const VolumetricMap& volume, std::vector<std::size_t>* pw_frontiers);
+                             const TerrainMap* terrain, const VolumetricMap& volume,
+                             std::vector<std::size_t>* pw_frontiers);
   void updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume, PlanResult* r);
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);

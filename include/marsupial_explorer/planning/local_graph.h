@@ -25,7 +25,12 @@ struct LocalGraphConfig {
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
   double node_height_m = 0.6;       //!< ground: node (body centre) height above the terrain [m]
   double max_edge_slope_rad = 0.9;  //!< ground: steepest edge (rise over run) kept [rad]
-  std::uint32_t seed = 1;           //!< sampling seed (deterministic graphs)
+  //! ground: the footprint swept along an edge, checked at the floor against the terrain map
+  //! (TerrainMap::floorObstructed) — what the capsule above passes by: low rocks, the foot of a
+  //! wall. radius_m 0 = off. Default radius: the simulated Husky's 0.385 m disc and the diagonal
+  //! cell (0.14 m) of the ring it keeps clear of a wall or a step.
+  FloorClearance floor;
+  std::uint32_t seed = 1;  //!< sampling seed (deterministic graphs)
   //! samples snap to a world-fixed lattice of this spacing, so nodes recur across cycles and
   //! the gain cache reuses their Φ while their frustum is unchanged [m]; 0 = no lattice.
   //! Keep it above min_node_spacing_m.
@@ -44,12 +49,16 @@ class LocalGraphBuilder {
   IndexedGraph build(const PlanarPose& robot, const TerrainMap* terrain,
                      const VolumetricMap& volume, std::uint64_t* next_id);
   const LocalGraphConfig& config() const { return config_; }
-  /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad).
-  bool edgeAllowed(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
+  /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad
+  /// and clear at the floor of `terrain`, which may be null in aerial mode).
+  bool edgeAllowed(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain,
+                   const VolumetricMap& volume) const;
   /// An edge from the root: as edgeAllowed, but a robot that already stands closer to the rock
   /// than the collision radius may still leave (its first radius checked at half the radius),
-  /// and a keep-out the robot stands in does not hold it.
-  bool rootEdgeAllowed(const Vec3d& root, const Vec3d& b, const VolumetricMap& volume) const;
+  /// one that stands by a rock at the floor may drive away from it, and a keep-out the robot
+  /// stands in does not hold it.
+  bool rootEdgeAllowed(const Vec3d& root, const Vec3d& b, const TerrainMap* terrain,
+                       const VolumetricMap& volume) const;
   /// Places no node is sampled in and no edge crosses (keep_out.h); replaces the previous set.
   void setKeepOuts(std::vector<KeepOut> zones) { keep_outs_ = std::move(zones); }
   const std::vector<KeepOut>& keepOuts() const { return keep_outs_; }
@@ -59,6 +68,8 @@ class LocalGraphBuilder {
               Vec3d* out);
 
   bool edgeClear(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
+  /// Ground mode: the floor check of a–b (node positions), or true when it is off.
+  bool floorClear(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain, bool from_root) const;
 
   LocalGraphConfig config_;
   std::mt19937 rng_;

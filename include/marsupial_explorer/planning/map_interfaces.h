@@ -18,6 +18,16 @@ struct PlanarPose {
   double yaw = 0.0;
 };
 
+/// The floor-level body check of a ground edge (TerrainMap::floorObstructed): the footprint
+/// swept along the edge must not brush terrain that rises above the floor under the edge.
+struct FloorClearance {
+  double radius_m = 0.55;    //!< half width of the swept footprint at the floor [m], >= 0
+  double max_rise_m = 0.25;  //!< terrain higher than this above the edge's floor is in the way [m]
+  //! a part of the edge whose own floor has T^g below this is a barrier the path's confidence
+  //! judges (stairs, a rock it drives over); the terrain beside that part is not counted
+  double min_trav = 0.5;
+};
+
 class TerrainMap {
  public:
   virtual ~TerrainMap() = default;
@@ -27,6 +37,16 @@ class TerrainMap {
   /// T^g statistics of the cells under the footprint rectangle (paper §III-A).
   virtual FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
                                             double width_m) const = 0;
+  /// Whether known terrain within `c.radius_m` of the segment a–b (points on the floor, its
+  /// ground projection) rises more than `c.max_rise_m` above the floor under the segment's
+  /// nearest point (where the map knows that floor): a rock or a wall the body would brush below
+  /// the collision capsule. `leaving_a`: terrain within the
+  /// radius of a that the segment does not come closer to is not counted (a robot standing by a
+  /// rock may drive away from it). A map that cannot tell returns false (the default).
+  virtual bool floorObstructed(const Vec3d& /*a*/, const Vec3d& /*b*/, const FloorClearance& /*c*/,
+                               bool /*leaving_a*/) const {
+    return false;
+  }
 };
 
 class VolumetricMap {
