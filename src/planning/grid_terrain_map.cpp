@@ -1,5 +1,7 @@
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 
+#include "marsupial_explorer/common/segment_geometry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -16,12 +18,19 @@ GridTerrainMap::GridTerrainMap(TraversabilityGrid grid, double gap_fill_radius_m
   gap_cells_ = static_cast<int>(std::floor(gap_fill_radius_m / grid_.geometry.resolution_m));
 }
 
-std::optional<double> GridTerrainMap::groundHeight(double x, double y, double /*z_hint*/) const {
+std::optional<std::pair<int, int>> GridTerrainMap::cellOf(double x, double y) const {
   const GridGeometry& g = grid_.geometry;
   const double fx = std::floor((x - g.origin_m.x()) / g.resolution_m);
   const double fy = std::floor((y - g.origin_m.y()) / g.resolution_m);
   if (!(fx >= 0 && fy >= 0 && fx < g.size_x && fy < g.size_y)) return std::nullopt;
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  return std::make_pair(static_cast<int>(fx), static_cast<int>(fy));
+}
+
+std::optional<double> GridTerrainMap::groundHeight(double x, double y, double /*z_hint*/) const {
+  const GridGeometry& g = grid_.geometry;
+  const auto cell = cellOf(x, y);
+  if (!cell) return std::nullopt;
+  const auto [ix, iy] = *cell;
   const float h = grid_.elevation[grid_.index(ix, iy)];
   if (std::isfinite(h)) return grid_.origin_z_m + static_cast<double>(h);
   double sum = 0.0;
@@ -42,14 +51,6 @@ FootprintStats GridTerrainMap::geometricFootprint(const PlanarPose& pose, double
                                                   double width_m) const {
   const Pose2d p{pose.position.x(), pose.position.y(), pose.yaw};
   return query_.query(viewOf(grid_, grid_.traversability), p, length_m, width_m);
-}
-
-float GridTerrainMap::cellValue(const std::vector<float>& layer, const Vec2d& p) const {
-  const GridGeometry& g = grid_.geometry;
-  const double fx = std::floor((p.x() - g.origin_m.x()) / g.resolution_m);
-  const double fy = std::floor((p.y() - g.origin_m.y()) / g.resolution_m);
-  if (!(fx >= 0 && fy >= 0 && fx < g.size_x && fy < g.size_y)) return kUnknownF;
-  return layer[grid_.index(static_cast<int>(fx), static_cast<int>(fy))];
 }
 
 std::shared_ptr<const FloorRiseIndex> GridTerrainMap::floorIndex(const FloorClearance& c) const {
@@ -81,14 +82,13 @@ bool GridTerrainMap::floorObstructed(const Vec3d& a, const Vec3d& b, const Floor
   const std::shared_ptr<const FloorRiseIndex> index = floorIndex(c);
   if (!index->anyFlagged(x0, x1, y0, y1)) return false;  // open floor: nothing can rise enough
 
-  const Vec2d a2 = a.head<2>(), d = b.head<2>() - a2;
-  const double len2 = d.squaredNorm(), r2 = c.radius_m * c.radius_m;
+  const Vec2d a2 = a.head<2>(), b2 = b.head<2>();
+  const double r2 = c.radius_m * c.radius_m;
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
       if (!index->flagged(ix, iy)) continue;
       const Vec2d cell = g.cellCenter(ix, iy);
-      const double t = len2 > 0.0 ? std::clamp((cell - a2).dot(d) / len2, 0.0, 1.0) : 0.0;
-      const Vec2d nearest = a2 + t * d;
+      const Vec2d nearest = closestOnSegment(cell, a2, b2);
       const double dist2 = (cell - nearest).squaredNorm();
       if (dist2 > r2) continue;
       // A robot by the rock leaves it: the segment never comes closer to the cell than a does.
@@ -100,7 +100,8 @@ bool GridTerrainMap::floorObstructed(const Vec3d& a, const Vec3d& b, const Floor
       const std::optional<double> under = groundHeight(nearest.x(), nearest.y(), 0.0);
       const double e = grid_.origin_z_m + grid_.elevation[grid_.index(ix, iy)];
       if (!under || e - *under <= c.max_rise_m) continue;
-      const float trav = cellValue(grid_.traversability, nearest);
+      const auto under_cell = cellOf(nearest.x(), nearest.y());  // inside: *under is known
+      const float trav = grid_.traversability[grid_.index(under_cell->first, under_cell->second)];
       if (std::isfinite(trav) && trav < c.min_trav) continue;  // a barrier on the edge itself
       return true;
     }

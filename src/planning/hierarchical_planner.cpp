@@ -309,9 +309,7 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
 
   const ScopedTimer pw_timer(nullptr);
   std::vector<std::size_t> pw_frontiers;
-  r.pathways =
-      buildPathways(r.local, frontiers, config_.mode == PlannerMode::kGround ? terrain : nullptr,
-                    volume, &pw_frontiers);
+  r.pathways = buildPathways(r.local, frontiers, terrain, volume, &pw_frontiers);
   const ShortestPathTree pw_tree = shortestPaths(r.pathways.graph, 0);
   std::vector<std::vector<std::size_t>> pw_paths;
   std::vector<Path3d> shapes;

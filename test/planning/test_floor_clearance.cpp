@@ -3,13 +3,13 @@
 // from a rock lower than the body capsule.
 #include "analytic_maps.h"
 #include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/common/segment_geometry.h"
 #include "marsupial_explorer/planning/floor_rise_index.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -40,19 +40,12 @@ TraversabilityGrid rockGrid() {
   return g;
 }
 
-/// Distance from p to the segment a-b in the plane.
-double segmentDistance(const Vec2d& p, const Vec2d& a, const Vec2d& b) {
-  const Vec2d d = b - a;
-  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-  return (p - (a + t * d)).norm();
-}
-
 // Segments past the rock at random: obstructed exactly when a rock cell's centre is within the
 // radius of the segment and the segment's nearest point to it is on drivable floor.
 TEST(GridTerrainMap, FloorObstructedWhereTheSweptFootprintBrushesARock) {
   const TraversabilityGrid grid = rockGrid();
   const GridTerrainMap map(grid);
-  const FloorClearance c;  // 0.5 m, 0.25 m rise, T^g 0.5
+  const FloorClearance c;  // the defaults: 0.55 m, 0.25 m rise, T^g 0.5
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> xy(-2.0, 2.0);
   int obstructed = 0;
@@ -63,11 +56,10 @@ TEST(GridTerrainMap, FloorObstructedWhereTheSweptFootprintBrushesARock) {
       for (int ix = 0; ix < 60; ++ix) {
         if (grid.elevation[grid.index(ix, iy)] < 0.2f) continue;
         const Vec2d cell = grid.geometry.cellCenter(ix, iy);
-        const Vec2d d = b - a;
-        const Vec2d nearest = a + std::clamp((cell - a).dot(d) / d.squaredNorm(), 0.0, 1.0) * d;
+        const Vec2d nearest = closestOnSegment(cell, a, b);
         const bool on_rock = nearest.x() >= 0.6 && nearest.x() < 1.0 && nearest.y() >= -0.2 &&
                              nearest.y() < 0.2;  // the cells of T^g = 0
-        if (segmentDistance(cell, a, b) <= c.radius_m && !on_rock) expected = true;
+        if ((cell - nearest).norm() <= c.radius_m && !on_rock) expected = true;
       }
     }
     const Vec3d a3(a.x(), a.y(), 0.0), b3(b.x(), b.y(), 0.0);
@@ -181,9 +173,9 @@ TEST(HierarchicalPlanner, EdgesKeepTheFloorClearanceFromARockTheCapsulePasses) {
     int n = 0;
     for (const auto& e : g.graph.edges()) {
       if (e.a == 0 || e.b == 0) continue;
-      const Vec2d a = g.nodes[e.a].position.head<2>(), d = g.nodes[e.b].position.head<2>() - a;
+      const Vec2d a = g.nodes[e.a].position.head<2>(), b = g.nodes[e.b].position.head<2>();
       for (const Vec2d& c : rock) {
-        const Vec2d nearest = a + std::clamp((c - a).dot(d) / d.squaredNorm(), 0.0, 1.0) * d;
+        const Vec2d nearest = closestOnSegment(c, a, b);
         if ((c - nearest).norm() <= radius && !onRock(nearest)) {
           ++n;
           break;

@@ -10,6 +10,8 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <utility>
 
 namespace me {
 
@@ -36,8 +38,8 @@ class GridTerrainMap : public TerrainMap {
   const TraversabilityGrid& grid() const { return grid_; }
 
  private:
-  /// The value of `layer` at the cell containing p; NaN outside the grid.
-  float cellValue(const std::vector<float>& layer, const Vec2d& p) const;
+  /// The cell (ix, iy) containing (x, y); nullopt outside the grid (or for NaN).
+  std::optional<std::pair<int, int>> cellOf(double x, double y) const;
   std::shared_ptr<const FloorRiseIndex> floorIndex(const FloorClearance& c) const;
 
   TraversabilityGrid grid_;
