@@ -6,6 +6,7 @@
 // per cycle). The FineTerrain pair plans on the mission's 0.04 m grid with and without the
 // floor-level edge check. Run: bench_planning --benchmark_repetitions=3 (Release, one core).
 #include "marsupial_explorer/common/transform.h"
+#include "marsupial_explorer/planning/floor_along_path.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
 #include "marsupial_explorer/planning/tsdf_volumetric_map.h"
@@ -331,6 +332,37 @@ BENCHMARK(BM_PlanningCycleFineTerrainNoFloorCheck)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_PlanningCycleBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFrontierScan)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFrontierScanBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// The floor's end along a penalized path (the deployment zone's clearance from a rim), against
+// the T^g footprint queries the same path's nodes already get (the baseline), on the mission's
+// 0.04 m grid: 11.5 m of path over known floor, so the whole path is sampled (the worst case).
+me::Path3d floorPath() {
+  me::Path3d p;
+  for (double x = -2.5; x <= 4.5 + 1e-9; x += 0.5) p.push_back(me::Vec3d(x, 0.0, 0.5));
+  for (double y = 0.5; y <= 4.5 + 1e-9; y += 0.5) p.push_back(me::Vec3d(4.5, y, 0.5));
+  return p;
+}
+void BM_FloorEndAlongPath(benchmark::State& state) {
+  const me::Path3d path = floorPath();
+  const me::FloorEndConfig c;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(me::floorEndAlong(path, maps().terrain_fine, c));
+  }
+  state.counters["path_nodes"] = static_cast<double>(path.size());
+}
+void BM_FloorEndAlongPathBaselineFootprints(benchmark::State& state) {
+  const me::Path3d path = floorPath();
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const me::Vec3d d =
+          k + 1 < path.size() ? me::Vec3d(path[k + 1] - path[k]) : me::Vec3d(path[k] - path[k - 1]);
+      const me::PlanarPose pose{path[k], std::atan2(d.y(), d.x())};
+      benchmark::DoNotOptimize(maps().terrain_fine.geometricFootprint(pose, 0.99, 0.67));
+    }
+  }
+}
+BENCHMARK(BM_FloorEndAlongPath)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FloorEndAlongPathBaselineFootprints)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -3,6 +3,7 @@ add_library(me_planning
   src/planning/confidence.cpp
   src/planning/deployment_detector.cpp
   src/planning/dtw.cpp
+  src/planning/floor_along_path.cpp
   src/planning/gain_evaluator.cpp
   src/planning/global_graph.cpp
   src/planning/graph_search.cpp
@@ -21,6 +22,7 @@ me_add_gtest(test_planning
   test/planning/test_dtw_clustering.cpp
   test/planning/test_confidence_gain.cpp
   test/planning/test_deployment_detector.cpp
+  test/planning/test_floor_along_path.cpp
   test/planning/test_hierarchical_planner.cpp
   test/planning/test_global_graph.cpp
   test/planning/test_point_index.cpp

@@ -51,6 +51,8 @@ deployment:
   approach_min_m: 1.0          #   (ranked with the confident paths by utility; no false zones)
   zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put seed 7's zone 1.47 m back)
   zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
+  zone_floor_clearance_m: 0.8  # and this far before the floor under the path ends (a pit's rim); 0 = off
+  zone_floor_max_gap_m: 1.5    # unknown floor bridged as LiDAR ring gaps when floor at its height follows
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -20,6 +20,8 @@ void DeploymentDetectorConfig::validate() const {
   check(approach_min_m, GE, 0.0, "approach_min_m");
   check(zone_setback_m, GE, 0.0, "zone_setback_m");
   checkInRange(zone_max_unknown, 0.0, 1.0, "zone_max_unknown");
+  check(zone_floor_clearance_m, GE, 0.0, "zone_floor_clearance_m");
+  check(zone_floor_max_gap_m, GE, 0.0, "zone_floor_max_gap_m");
 }
 
 const char* decisionName(Decision d) {
@@ -74,15 +76,22 @@ bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
 }
 
 /// The last node before p's first critical one whose terrain is mapped (at most `max_unknown` of
-/// its footprint unmapped) and that is at least `setback_m` of path before it (else the root).
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, double setback_m, double max_unknown) {
+/// its footprint unmapped), that is at least `setback_m` of path before it and at least
+/// `floor_clearance_m` of path before the end of the floor under p (else the root).
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, const DeploymentDetectorConfig& c) {
   const std::size_t critical = p.confidence.first_critical;
   if (critical == 0) return 0;
   std::size_t zone = critical - 1;
   double before = segmentLength(p, zone);  // path from the zone node to the critical one
-  while (zone > 0 && (!mappedEnough(p, zone, max_unknown) || before < setback_m)) {
+  double to_zone = lengthTo(p, zone);
+  const auto tooNearTheFloorsEnd = [&] {
+    return c.zone_floor_clearance_m > 0.0 && to_zone + c.zone_floor_clearance_m > p.floor_end_m;
+  };
+  while (zone > 0 && (!mappedEnough(p, zone, c.zone_max_unknown) || before < c.zone_setback_m ||
+                      tooNearTheFloorsEnd())) {
     --zone;
     before += segmentLength(p, zone);
+    to_zone -= segmentLength(p, zone);
   }
   return zone;
 }
@@ -125,8 +134,7 @@ bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t 
 bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i,
                                            DecisionResult* out) const {
   if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) return false;
-  const std::size_t end =
-      lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
+  const std::size_t end = lastMappedBeforeBarrier(p, config_);
   if (!mustApproach(p, end)) return false;
   const double gain = maxFrontierGain(p, p.confidence.first_critical);
   if (!(gain >= config_.phi_deploy)) return false;
@@ -193,8 +201,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
     // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
     // over the pit, and the Husky drove to its edge and stopped there.
-    const std::size_t zone =
-        lastMappedBeforeBarrier(p, config_.zone_setback_m, config_.zone_max_unknown);
+    const std::size_t zone = lastMappedBeforeBarrier(p, config_);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
@@ -258,6 +265,20 @@ DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& path
 
 DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPath>& paths) {
   const DecisionResult raw = decideOnce(paths);
+  // A cycle without a single candidate path neither confirms nor refutes a deployment waiting for
+  // its cycles: at a pit's rim the paths over it come and go with G_L's samples, and a robot
+  // standing there waited for good. It keeps its count; the robot stops (or repositions).
+  if (paths.empty() && pending_ == Decision::kDeploy && pending_cycles_ > 0 &&
+      current_ != Decision::kDeploy) {
+    current_ = Decision::kNoPath;
+    DecisionResult held = raw;
+    held.reason =
+        "waiting for a deployment to be confirmed (no candidate paths this cycle; "
+        "'deploy' seen " +
+        std::to_string(pending_cycles_) + "/" + std::to_string(config_.hysteresis_cycles) +
+        " cycles)";
+    return held;
+  }
   // Leaving "no path" for exploring needs no confirmation: there is nothing to hold. A deployment
   // always does: it hands the mission to the aerial robot and cannot be taken back.
   if (raw.decision == current_ ||

@@ -2,6 +2,7 @@
 
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/scoped_timer.h"
+#include "marsupial_explorer/planning/floor_along_path.h"
 #include "marsupial_explorer/planning/point_index.h"
 #include "marsupial_explorer/planning/unified_graph.h"
 
@@ -173,6 +174,14 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
   path->confidence = config_.mode == PlannerMode::kGround
                          ? confidence_.pathConfidence(path->node_confidence)
                          : PathConfidence{1.0, false, PathConfidence::kNone, 1.0};
+  // Only a penalized path's zone (or approach end) is placed before the floor's end.
+  if (config_.mode == PlannerMode::kGround && path->confidence.penalized &&
+      config_.deployment.zone_floor_clearance_m > 0.0) {
+    FloorEndConfig fc;
+    fc.max_gap_m = config_.deployment.zone_floor_max_gap_m;
+    fc.max_drop_m = config_.local_graph.floor.max_rise_m;
+    path->floor_end_m = floorEndAlong(path->positions, *terrain, fc);
+  }
 }
 
 void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume,

@@ -77,7 +77,9 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/approach_unobserved", &d.approach_unobserved)
       .optional("deployment/approach_min_m", &d.approach_min_m)
       .optional("deployment/zone_setback_m", &d.zone_setback_m)
-      .optional("deployment/zone_max_unknown", &d.zone_max_unknown);
+      .optional("deployment/zone_max_unknown", &d.zone_max_unknown)
+      .optional("deployment/zone_floor_clearance_m", &d.zone_floor_clearance_m)
+      .optional("deployment/zone_floor_max_gap_m", &d.zone_floor_max_gap_m);
 
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)

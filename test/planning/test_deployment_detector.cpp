@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace me {
 namespace {
 
@@ -194,6 +196,45 @@ TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
   EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
 }
 
+// A zone over a pit's rim: the rim half of its footprint reads as drivable, but the floor under
+// the path ends 0.25 m past it. The Husky parked there would have its front over the drop, so the
+// zone keeps zone_floor_clearance_m of path before the floor's end; so does an approach's end.
+TEST_F(DetectorTest, TheZoneKeepsItsClearanceFromTheFloorsEnd) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  dc.zone_setback_m = 0.0;
+  EXPECT_DOUBLE_EQ(DeploymentDetectorConfig{}.zone_floor_clearance_m, 0.8);
+  std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
+  paths[0].floor_end_m = 3.25;  // nodes 1 m apart: node 3 is 0.25 m before it, node 2 1.25 m
+  auto r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 2u);
+  EXPECT_EQ(r.follow_end, 3u);
+  dc.zone_floor_clearance_m = 1.3;
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 1u);
+  dc.zone_floor_clearance_m = 0.0;  // off
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
+  // The floor ends beyond the barrier's node by more than the clearance: no effect.
+  dc.zone_floor_clearance_m = 0.8;
+  paths[0].floor_end_m = 4.9;
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
+  // No floor before the clearance at all: the robot's own place.
+  paths[0].floor_end_m = 0.5;
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 0u);
+  // An approach to an unobserved barrier stops short of the floor's end as well.
+  paths[0].terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
+  paths[0].floor_end_m = 3.5;
+  r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
+  EXPECT_TRUE(r.approach);
+  EXPECT_EQ(r.follow_end, 3u);  // up to node 2, 1.5 m before the floor's end
+  dc.zone_floor_clearance_m = -0.1;
+  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
+  dc.zone_floor_clearance_m = 0.8;
+  dc.zone_floor_max_gap_m = std::nan("");
+  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
+}
+
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
@@ -236,13 +277,27 @@ TEST_F(DetectorTest, HysteresisNeedsConsecutiveCyclesToSwitch) {
   EXPECT_EQ(a.update(only_blocked).decision, Decision::kNoPath);
   EXPECT_EQ(a.update(only_blocked).decision, Decision::kDeploy);
 
-  // A deployment seen in fewer consecutive cycles is never declared.
+  // A deployment seen in fewer consecutive cycles is never declared: a cycle whose paths hold
+  // nothing worth a deployment breaks the streak.
+  const std::vector<EvaluatedPath> worthless = {makePath(20, {0.95, 0.3, 0.9}, 0.2, eval_)};
   DeploymentDetector flicker(dc);
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(flicker.update(only_blocked).decision, Decision::kNoPath);
     EXPECT_EQ(flicker.update(only_blocked).decision, Decision::kNoPath);
-    EXPECT_EQ(flicker.update({}).decision, Decision::kNoPath);
+    EXPECT_EQ(flicker.update(worthless).decision, Decision::kNoPath);
   }
+  // A cycle with no candidate path at all neither confirms nor breaks it (at a pit's rim the
+  // paths over it come and go with G_L's samples).
+  DeploymentDetector rim(dc);
+  EXPECT_EQ(rim.update(only_blocked).decision, Decision::kNoPath);
+  const auto gap = rim.update({});
+  EXPECT_EQ(gap.decision, Decision::kNoPath);
+  EXPECT_NE(gap.reason.find("no candidate paths this cycle; 'deploy' seen 1/3"), std::string::npos)
+      << gap.reason;
+  EXPECT_EQ(rim.update(only_blocked).decision, Decision::kNoPath);
+  EXPECT_EQ(rim.update({}).decision, Decision::kNoPath);
+  EXPECT_EQ(rim.update({}).decision, Decision::kNoPath);
+  EXPECT_EQ(rim.update(only_blocked).decision, Decision::kDeploy);
 
   // A decision that can still be held changes only after 3 consecutive cycles agree.
   DeploymentDetector b(dc);

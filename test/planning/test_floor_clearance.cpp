@@ -4,6 +4,7 @@
 #include "analytic_maps.h"
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/segment_geometry.h"
+#include "marsupial_explorer/planning/floor_along_path.h"
 #include "marsupial_explorer/planning/floor_rise_index.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -204,6 +206,42 @@ TEST(HierarchicalPlanner, EdgesKeepTheFloorClearanceFromARockTheCapsulePasses) {
       EXPECT_GT(brushing(r.local, 0.5), 10);
     }
   }
+}
+
+// The floor's end along a path into stairs_gallery's pit branch, on the mission's 0.04 m grid:
+// LiDAR ring gaps (three unseen rows in ten) before the rim at y = 8.75 are bridged by the gap
+// fill, and the pit's unseen floor ends the floor one gap fill radius past the rim.
+TEST(GridTerrainMap, TheFloorAlongAPathEndsPastAPitsRimByTheGapFill) {
+  TraversabilityGrid g;
+  g.header.frame_id = "map";
+  g.geometry.origin_m = Vec2d(10.0, 4.0);
+  g.geometry.resolution_m = 0.04;
+  g.geometry.size_x = 100;
+  g.geometry.size_y = 250;  // y in [4, 14)
+  g.allocate();
+  for (int iy = 0; iy < g.geometry.size_y; ++iy) {
+    for (int ix = 0; ix < g.geometry.size_x; ++ix) {
+      const double y = g.geometry.cellCenter(ix, iy).y();
+      const bool ring_gap = iy % 10 < 3;
+      const bool seen = (y < 8.75 && !ring_gap) || y > 12.5;
+      g.elevation[g.index(ix, iy)] = seen ? 0.0f : std::nanf("");
+      g.traversability[g.index(ix, iy)] = seen ? 1.0f : std::nanf("");
+    }
+  }
+  const GridTerrainMap map(g, 0.2);
+  Path3d path;
+  for (double y = 5.0; y <= 13.0 + 1e-9; y += 0.5) path.push_back(Vec3d(12.0, y, 0.5));
+  const double end = floorEndAlong(path, map, FloorEndConfig{});
+  EXPECT_GT(end, 8.75 + 0.15 - 5.0);  // the path starts at y = 5; samples every 0.05 m
+  EXPECT_LE(end, 8.75 + 0.2 + FloorEndConfig{}.step_m - 5.0 + 1e-9);
+  // Without the pit, the ring gaps do not end it.
+  for (int iy = 0; iy < g.geometry.size_y; ++iy) {
+    for (int ix = 0; ix < g.geometry.size_x; ++ix) {
+      if (iy % 10 >= 3) g.elevation[g.index(ix, iy)] = 0.0f;
+    }
+  }
+  EXPECT_EQ(floorEndAlong(path, GridTerrainMap(g, 0.2), FloorEndConfig{}),
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(LocalGraphConfig, FloorClearanceIsValidated) {

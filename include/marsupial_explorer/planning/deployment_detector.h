@@ -9,6 +9,7 @@
 #include "marsupial_explorer/planning/dtw.h"
 #include "marsupial_explorer/planning/goal_commitment.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct EvaluatedPath {
   //! (e.g. an unobserved pit floor, or beyond the elevation map), and C comes from the unknown
   //! values. Empty: all mapped (aerial, tests).
   std::vector<double> terrain_unknown_fraction;
+  //! path length from the root at which the floor under the path ends (floorEndAlong: an unseen
+  //! pit beyond a rim, a drop); +infinity: it does not, or it is not known (aerial, tests)
+  double floor_end_m = std::numeric_limits<double>::infinity();
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)
 };
@@ -60,6 +64,14 @@ struct DeploymentDetectorConfig {
   //! half over the unseen floor below a pit's rim reads as drivable from its rim half, and its
   //! height is filled in from the rim, so the robot would be sent over the edge
   double zone_max_unknown = 1.0;
+  //! the zone (and an approach's end) keeps at least this much path before the end of the floor
+  //! under the path (EvaluatedPath::floor_end_m) [m], >= 0 (0: off): the Husky's half length
+  //! (0.5 m), the gap fill that extends a rim's floor over the unseen cells beyond it (0.2 m) and
+  //! a margin
+  double zone_floor_clearance_m = 0.8;
+  //! the longest unknown stretch of floor along a path that is bridged as a gap between LiDAR
+  //! rings when floor at its height follows [m], >= 0 (FloorEndConfig::max_gap_m)
+  double zone_floor_max_gap_m = 1.5;
   void validate() const;
 };
 
