@@ -263,6 +263,11 @@ DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& path
   return r;
 }
 
+std::string DeploymentDetector::pendingText() const {
+  return "'" + std::string(decisionName(pending_)) + "' seen " + std::to_string(pending_cycles_) +
+         "/" + std::to_string(config_.hysteresis_cycles) + " cycles";
+}
+
 DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPath>& paths) {
   const DecisionResult raw = decideOnce(paths);
   // A cycle without a single candidate path neither confirms nor refutes a deployment waiting for
@@ -272,11 +277,8 @@ DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPat
       current_ != Decision::kDeploy) {
     current_ = Decision::kNoPath;
     DecisionResult held = raw;
-    held.reason =
-        "waiting for a deployment to be confirmed (no candidate paths this cycle; "
-        "'deploy' seen " +
-        std::to_string(pending_cycles_) + "/" + std::to_string(config_.hysteresis_cycles) +
-        " cycles)";
+    held.reason = "waiting for a deployment to be confirmed (no candidate paths this cycle; " +
+                  pendingText() + ")";
     return held;
   }
   // Leaving "no path" for exploring needs no confirmation: there is nothing to hold. A deployment
@@ -299,9 +301,7 @@ DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPat
     pending_cycles_ = 0;
     return raw;
   }
-  const std::string seen = "'" + std::string(decisionName(raw.decision)) + "' seen " +
-                           std::to_string(pending_cycles_) + "/" +
-                           std::to_string(config_.hysteresis_cycles) + " cycles";
+  const std::string seen = pendingText();
   // Not confirmed yet: keep the current decision if this cycle's paths still support it.
   DecisionResult held;
   if (tryDecision(current_, paths, &held)) {

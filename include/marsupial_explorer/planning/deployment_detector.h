@@ -108,6 +108,8 @@ class DeploymentDetector {
 
  private:
   DecisionResult updateDecision(const std::vector<EvaluatedPath>& paths);
+  /// "'<pending decision>' seen k/hysteresis_cycles cycles"
+  std::string pendingText() const;
   /// utility of driving along p: w_confidence·confidence + w_gain·gain − w_length·length_m, plus
   /// the goal commitment's bonus for its end
   double exploreUtility(const EvaluatedPath& p, double confidence, double gain) const;
