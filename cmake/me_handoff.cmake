@@ -53,6 +53,7 @@ if(CATKIN_ENABLE_TESTING)
     ME_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real")
   me_use_ros(test_graph_handoff_ros)
   add_dependencies(test_graph_handoff_ros graph_handoff_node)
+  add_rostest(test/rostest/graph_handoff_sim_time.test DEPENDENCIES test_graph_handoff_ros)
 endif()
 
 # The mission over two namespaces (ground.launch + aerial.launch on a stairs_gallery bag, deployment

@@ -5,7 +5,7 @@ aerial_frame: aerial/odom     # the aerial planner's frame: accepted graphs are 
 use_tf: false                 # else look map -> aerial_frame up in TF when not co-localized
 publish_tf: true              # broadcast a co-localization result as the static TF map -> aerial/odom
 max_scan_age_s: 30.0          # the aerial scan used to co-localize is at most this old [s]
-transform_timeout_s: 0.2      # TF wait for the aerial scan's frame [s]
+scan_queue_size: 5            # aerial scans held while their TF has not arrived (> 0)
 remembered_ids: 1024          # handoff ids whose answer is kept (idempotence)
 limits:
   max_nodes: 5000

@@ -28,7 +28,7 @@ void GraphHandoffNode::Config::validate() const {
     if (!std::isfinite(v)) throw ConfigError("T_map_aerialodom", "must be finite");
   }
   check(max_scan_age_s, GT, 0.0, "max_scan_age_s");
-  check(transform_timeout_s, GE, 0.0, "transform_timeout_s");
+  check(scan_queue_size, GT, 0, "scan_queue_size");
   check(remembered_ids, GT, 0, "remembered_ids");
 }
 
@@ -89,7 +89,7 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       .optional("use_tf", &config_.use_tf)
       .optional("publish_tf", &config_.publish_tf)
       .optional("max_scan_age_s", &config_.max_scan_age_s)
-      .optional("transform_timeout_s", &config_.transform_timeout_s)
+      .optional("scan_queue_size", &config_.scan_queue_size)
       .optional("remembered_ids", &config_.remembered_ids);
   ScanColocalizerConfig colocalizer;
   readColocalizer(params, &colocalizer);
@@ -111,7 +111,18 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
   graph_pub_ = nh.advertise<mmsg::NavigationGraph>("unified_graph", 1, true);
   zone_pub_ = nh.advertise<mmsg::DeploymentZone>("deployment_zone", 1, true);
   log_pub_ = nh.advertise<mmsg::HandoffLog>("handoff_log", 20);
-  scan_sub_ = nh.subscribe("points", 2, &GraphHandoffNode::scanCallback, this);
+  // The scan waits in the filter until TF can move it into aerial_frame; the callback then runs
+  // on this node's queue, and the services are never held behind a TF wait.
+  scan_sub_.subscribe(nh, "points", 2);
+  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
+      scan_sub_, tf_buffer_, config_.aerial_frame,
+      static_cast<std::uint32_t>(config_.scan_queue_size), nh);
+  scan_filter_->registerCallback(&GraphHandoffNode::scanCallback, this);
+  scan_filter_->registerFailureCallback(
+      [this](const sensor_msgs::PointCloud2::ConstPtr& msg,
+             tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+        scanDropped(msg, reason);
+      });
   colocalize_srv_ = nh.advertiseService("colocalize", &GraphHandoffNode::colocalize, this);
   handoff_srv_ = nh.advertiseService("handoff_graph", &GraphHandoffNode::handoffGraph, this);
   ROS_INFO("graph handoff: graphs in '%s' -> '%s' (%s)", config_.map_frame.c_str(),
@@ -119,22 +130,25 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
            T_map_aerial_ ? "prior transform set" : "waiting for co-localization");
 }
 
+void GraphHandoffNode::scanDropped(const sensor_msgs::PointCloud2::ConstPtr& msg,
+                                   tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+  const std::size_t n = ++scans_dropped_;
+  const char* why = reason == tf2_ros::filter_failure_reasons::EmptyFrameID ? "no frame_id"
+                    : reason == tf2_ros::filter_failure_reasons::OutTheBack
+                        ? "older than the TF buffer"
+                        : "no TF before newer scans filled the queue";
+  ROS_WARN_THROTTLE(5.0, "aerial scan in '%s' dropped: %s (%zu dropped so far)",
+                    msg->header.frame_id.c_str(), why, n);
+}
+
 void GraphHandoffNode::scanCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-  Transform T_aerial_scan = Transform::Identity();
-  if (msg->header.frame_id != config_.aerial_frame) {
-    try {
-      T_aerial_scan = tf2::transformToEigen(
-          tf_buffer_.lookupTransform(config_.aerial_frame, msg->header.frame_id, msg->header.stamp,
-                                     ros::Duration(config_.transform_timeout_s)));
-    } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5.0, "aerial scan dropped: %s", e.what());
-      return;
-    }
-  }
   try {
-    aerial_scan_ = cloudPoints(*msg, T_aerial_scan);
-  } catch (const std::runtime_error& e) {  // no x, y, z float fields
-    ROS_WARN_THROTTLE(5.0, "aerial scan dropped: %s", e.what());
+    // The filter let the scan through: its transform is in the buffer, so this does not wait.
+    aerial_scan_ =
+        cloudPoints(*msg, tf2::transformToEigen(tf_buffer_.lookupTransform(
+                              config_.aerial_frame, msg->header.frame_id, msg->header.stamp)));
+  } catch (const std::runtime_error& e) {  // a tf2::TransformException, or no x, y, z fields
+    ROS_WARN_THROTTLE(5.0, "aerial scan dropped (%zu so far): %s", ++scans_dropped_, e.what());
     return;
   }
   aerial_scan_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
@@ -146,7 +160,8 @@ bool GraphHandoffNode::colocalize(mmsg::Colocalize::Request& req, mmsg::Colocali
     res.message = "refused: the ground scan is in '" + req.scan.header.frame_id + "', not '" +
                   config_.map_frame + "'";
   } else if (aerial_scan_.empty()) {
-    res.message = "refused: no aerial scan received on '" + scan_sub_.getTopic() + "' yet";
+    res.message =
+        "refused: no aerial scan received on '" + scan_sub_.getSubscriber().getTopic() + "' yet";
   } else if ((ros::Time::now() - aerial_scan_stamp_).toSec() > config_.max_scan_age_s) {
     res.message = "refused: the latest aerial scan is older than " +
                   std::to_string(config_.max_scan_age_s) + " s";

@@ -1,5 +1,7 @@
 // Talks to two running graph_handoff_node instances: /aerial has a prior T_map_aerialodom, /aerial2
 // must be co-localized first (a real Luminar scan as both robots' scans, a known transform apart).
+// GraphHandoffSimTime (graph_handoff_sim_time.test, /use_sim_time true) talks to /aerial3 while
+// the clock stands still, as it does while a simulator waits for a service.
 #include "luminar_scans.h"
 
 #include <gtest/gtest.h>
@@ -8,10 +10,18 @@
 #include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/NavigationGraph.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
 
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <memory>
+#include <random>
+#include <thread>
 
 namespace {
 
@@ -212,6 +222,75 @@ TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
   EXPECT_NEAR(p.x, expected.x(), 0.3);
   EXPECT_NEAR(p.y, expected.y(), 0.3);
   EXPECT_EQ(l.graphs[0].header.frame_id, "aerial/odom");
+}
+
+// The aerial scan arrives in a frame whose TF comes only later, and simulated time does not move:
+// the scan must wait for its transform without holding the services (a TF wait on simulated time
+// would never end, and colocalize would never answer).
+TEST(GraphHandoffSimTime, AnswersWhileAScanWaitsForItsTfOnAStoppedClock) {
+  ASSERT_TRUE(ros::Time::isSimTime());
+  ros::NodeHandle nh;
+  auto clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 1, true);
+  const ros::Time stamp(100.0);
+  rosgraph_msgs::Clock clock;
+  clock.clock = stamp;
+  clock_pub.publish(clock);  // latched; the clock stays at 100 s for the whole test
+  ASSERT_TRUE(ros::service::waitForService("/aerial3/colocalize", ros::Duration(30.0)));
+
+  const auto scans =
+      me::test::luminarScans(std::string(ME_SHARED_DATA_DIR) + "/luminar_highway_lidar.bag");
+  std::vector<me::Vec3f> lidar;
+  for (const auto& p : scans.at(3)) {
+    if (p.allFinite()) lidar.push_back(p);
+  }
+  const me::Transform T_aodom_lidar = me::makeTransformXyzYaw(0.5, -1.0, 0.3, 0.7);
+  const me::Transform T_map_aerial = me::makeTransformXyzYaw(-3.0, 4.0, 0.1, 2.2);
+  std::mt19937 rng(5);
+  const auto ground = me::test::movedCopy(lidar, T_map_aerial * T_aodom_lidar, 0.02f, &rng);
+
+  auto scan_pub = nh.advertise<sensor_msgs::PointCloud2>("/aerial3/aerial_points", 1, true);
+  auto tf_pub = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
+  const ros::WallTime wait_end = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (scan_pub.getNumSubscribers() == 0 || tf_pub.getNumSubscribers() == 0) {
+    ASSERT_LT(ros::WallTime::now(), wait_end) << "graph_handoff did not subscribe";
+    ros::WallDuration(0.05).sleep();
+  }
+  sensor_msgs::PointCloud2 scan = toCloud(lidar, "aerial/lidar");
+  scan.header.stamp = stamp;
+  scan_pub.publish(scan);
+  ros::WallDuration(1.0).sleep();  // the scan is in; its frame is still unknown
+
+  tf2_msgs::TFMessage tf;
+  geometry_msgs::TransformStamped t = tf2::eigenToTransform(T_aodom_lidar);
+  t.header.frame_id = "aerial/odom";
+  t.header.stamp = stamp;
+  t.child_frame_id = "aerial/lidar";
+  tf.transforms.push_back(t);
+  tf_pub.publish(tf);
+
+  mmsg::Colocalize srv;
+  srv.request.scan = toCloud(ground, "map");
+  srv.request.scan.header.stamp = stamp;
+  bool ok = false;
+  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+    // On a thread of its own, detached: a call that never returns fails the test, not hangs it.
+    auto call = std::make_shared<std::packaged_task<bool(mmsg::Colocalize*)>>(
+        [](mmsg::Colocalize* s) { return ros::service::call("/aerial3/colocalize", *s); });
+    auto answer = call->get_future();
+    auto request = std::make_shared<mmsg::Colocalize>(srv);
+    std::thread([call, request] { (*call)(request.get()); }).detach();
+    ASSERT_EQ(answer.wait_for(std::chrono::seconds(20)), std::future_status::ready)
+        << "colocalize did not answer within 20 s while the clock stood still";
+    srv = *request;
+    ASSERT_TRUE(answer.get());
+    ok = srv.response.success;
+    if (!ok && srv.response.message.find("no aerial scan") == std::string::npos) break;
+    ros::WallDuration(0.5).sleep();  // the TF may not have reached the node yet
+  }
+  ASSERT_TRUE(ok) << srv.response.message;
+  const auto& tr = srv.response.T_map_aerialodom.translation;
+  EXPECT_NEAR(tr.x, -3.0, 0.1);
+  EXPECT_NEAR(tr.y, 4.0, 0.1);
 }
 
 }  // namespace

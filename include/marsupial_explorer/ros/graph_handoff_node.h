@@ -4,7 +4,9 @@
 // (HandoffGraph.srv: validated whole, idempotent by handoff id, transformed into aerial_frame).
 // Publishes the accepted graph on `unified_graph` and the deployment zone on `deployment_zone`
 // (both latched, for the aerial planner) and one record per handoff call on `handoff_log`
-// (marsupial_explorer/HandoffLog). Callbacks run on the single ROS spinner thread.
+// (marsupial_explorer/HandoffLog). Callbacks run on the single ROS spinner thread; an aerial scan
+// waits for its TF in a tf2_ros::MessageFilter, so no callback ever blocks on TF (a blocking wait
+// on simulated time stalls the services while the clock's publisher waits for one of them).
 #pragma once
 
 #include "marsupial_explorer/handoff/handoff_registry.h"
@@ -12,12 +14,15 @@
 
 #include <marsupial_explorer/Colocalize.h>
 #include <marsupial_explorer/HandoffGraph.h>
+#include <message_filters/subscriber.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,8 +41,8 @@ class GraphHandoffNode {
     bool use_tf = false;           //!< without either, look the transform up in TF
     bool publish_tf = true;        //!< broadcast a co-localization result as map → aerial_frame
     double max_scan_age_s = 30.0;  //!< an older aerial scan is not used to co-localize [s]
-    double transform_timeout_s = 0.2;  //!< TF wait for an aerial scan's frame [s]
-    int remembered_ids = 1024;         //!< handoff ids whose answer is kept
+    int scan_queue_size = 5;       //!< aerial scans held while their TF has not arrived
+    int remembered_ids = 1024;     //!< handoff ids whose answer is kept
     void validate() const;
   };
 
@@ -45,6 +50,8 @@ class GraphHandoffNode {
 
  private:
   void scanCallback(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  void scanDropped(const sensor_msgs::PointCloud2::ConstPtr& msg,
+                   tf2_ros::filter_failure_reasons::FilterFailureReason reason);
   bool colocalize(::marsupial_explorer::Colocalize::Request& req,
                   ::marsupial_explorer::Colocalize::Response& res);
   bool handoffGraph(::marsupial_explorer::HandoffGraph::Request& req,
@@ -60,7 +67,9 @@ class GraphHandoffNode {
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
-  ros::Subscriber scan_sub_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> scan_filter_;
+  std::atomic<std::size_t> scans_dropped_{0};  //!< no TF in time, or not a cloud of x, y, z
   ros::Publisher graph_pub_, zone_pub_, log_pub_;
   ros::ServiceServer colocalize_srv_, handoff_srv_;
 
