@@ -177,6 +177,39 @@ sensor_msgs::PointCloud2 toCloud(const std::vector<me::Vec3f>& pts, const std::s
   return c;
 }
 
+// The finite points of the real Luminar scan the tests use as the aerial robot's.
+std::vector<me::Vec3f> aerialScan() {
+  const auto scans =
+      me::test::luminarScans(std::string(ME_SHARED_DATA_DIR) + "/luminar_highway_lidar.bag");
+  std::vector<me::Vec3f> pts;
+  for (const auto& p : scans.at(3)) {
+    if (p.allFinite()) pts.push_back(p);
+  }
+  return pts;
+}
+
+// Calls `service` until the node has an aerial scan (it may not have received it yet). Each call
+// runs on a detached thread of its own, so one that never returns fails the test within 20 s
+// instead of hanging it.
+void colocalizeOnceTheScanIsIn(const std::string& service, mmsg::Colocalize* srv) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    auto call = std::make_shared<std::packaged_task<bool(mmsg::Colocalize*)>>(
+        [service](mmsg::Colocalize* s) { return ros::service::call(service, *s); });
+    auto answer = call->get_future();
+    auto request = std::make_shared<mmsg::Colocalize>(*srv);
+    std::thread([call, request] { (*call)(request.get()); }).detach();
+    ASSERT_EQ(answer.wait_for(std::chrono::seconds(20)), std::future_status::ready)
+        << service << " did not answer within 20 s";
+    ASSERT_TRUE(answer.get()) << service << " could not be called";
+    *srv = *request;
+    if (srv->response.success ||
+        srv->response.message.find("no aerial scan") == std::string::npos) {
+      return;
+    }
+    ros::WallDuration(0.5).sleep();
+  }
+}
+
 TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
   Listener l("/aerial2");
   ros::NodeHandle nh("/aerial2");
@@ -187,12 +220,7 @@ TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
   EXPECT_FALSE(early.accepted);
   EXPECT_NE(early.message.find("not co-localized"), std::string::npos) << early.message;
 
-  const auto scans =
-      me::test::luminarScans(std::string(ME_SHARED_DATA_DIR) + "/luminar_highway_lidar.bag");
-  std::vector<me::Vec3f> aerial;
-  for (const auto& p : scans.at(3)) {
-    if (p.allFinite()) aerial.push_back(p);
-  }
+  const std::vector<me::Vec3f> aerial = aerialScan();
   const me::Transform T_map_aerial = me::makeTransformXyzYaw(-3.0, 4.0, 0.1, 2.2);
   std::mt19937 rng(17);
   const auto ground = me::test::movedCopy(aerial, T_map_aerial, 0.02f, &rng);
@@ -200,14 +228,8 @@ TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
   pub.publish(toCloud(aerial, "aerial/odom"));
   mmsg::Colocalize srv;
   srv.request.scan = toCloud(ground, "map");
-  bool ok = false;  // the node may not have the latched aerial scan yet
-  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
-    ASSERT_TRUE(ros::service::call("/aerial2/colocalize", srv));
-    ok = srv.response.success;
-    if (!ok && srv.response.message.find("no aerial scan") == std::string::npos) break;
-    ros::WallDuration(0.5).sleep();
-  }
-  ASSERT_TRUE(ok) << srv.response.message;
+  ASSERT_NO_FATAL_FAILURE(colocalizeOnceTheScanIsIn("/aerial2/colocalize", &srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
   const auto& t = srv.response.T_map_aerialodom.translation;
   EXPECT_NEAR(t.x, -3.0, 0.1);
   EXPECT_NEAR(t.y, 4.0, 0.1);
@@ -237,12 +259,7 @@ TEST(GraphHandoffSimTime, AnswersWhileAScanWaitsForItsTfOnAStoppedClock) {
   clock_pub.publish(clock);  // latched; the clock stays at 100 s for the whole test
   ASSERT_TRUE(ros::service::waitForService("/aerial3/colocalize", ros::Duration(30.0)));
 
-  const auto scans =
-      me::test::luminarScans(std::string(ME_SHARED_DATA_DIR) + "/luminar_highway_lidar.bag");
-  std::vector<me::Vec3f> lidar;
-  for (const auto& p : scans.at(3)) {
-    if (p.allFinite()) lidar.push_back(p);
-  }
+  const std::vector<me::Vec3f> lidar = aerialScan();
   const me::Transform T_aodom_lidar = me::makeTransformXyzYaw(0.5, -1.0, 0.3, 0.7);
   const me::Transform T_map_aerial = me::makeTransformXyzYaw(-3.0, 4.0, 0.1, 2.2);
   std::mt19937 rng(5);
@@ -271,23 +288,10 @@ TEST(GraphHandoffSimTime, AnswersWhileAScanWaitsForItsTfOnAStoppedClock) {
   mmsg::Colocalize srv;
   srv.request.scan = toCloud(ground, "map");
   srv.request.scan.header.stamp = stamp;
-  bool ok = false;
-  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
-    // On a thread of its own, detached: a call that never returns fails the test, not hangs it.
-    auto call = std::make_shared<std::packaged_task<bool(mmsg::Colocalize*)>>(
-        [](mmsg::Colocalize* s) { return ros::service::call("/aerial3/colocalize", *s); });
-    auto answer = call->get_future();
-    auto request = std::make_shared<mmsg::Colocalize>(srv);
-    std::thread([call, request] { (*call)(request.get()); }).detach();
-    ASSERT_EQ(answer.wait_for(std::chrono::seconds(20)), std::future_status::ready)
-        << "colocalize did not answer within 20 s while the clock stood still";
-    srv = *request;
-    ASSERT_TRUE(answer.get());
-    ok = srv.response.success;
-    if (!ok && srv.response.message.find("no aerial scan") == std::string::npos) break;
-    ros::WallDuration(0.5).sleep();  // the TF may not have reached the node yet
-  }
-  ASSERT_TRUE(ok) << srv.response.message;
+  // The TF may not have reached the node at the first call: it answers "no aerial scan" then.
+  ASSERT_NO_FATAL_FAILURE(colocalizeOnceTheScanIsIn("/aerial3/colocalize", &srv))
+      << "while the clock stood still";
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
   const auto& tr = srv.response.T_map_aerialodom.translation;
   EXPECT_NEAR(tr.x, -3.0, 0.1);
   EXPECT_NEAR(tr.y, 4.0, 0.1);
