@@ -344,7 +344,7 @@ me::Path3d floorPath() {
 }
 void BM_FloorEndAlongPath(benchmark::State& state) {
   const me::Path3d path = floorPath();
-  const me::FloorEndConfig c;
+  const me::FloorRuleConfig c;
   for (auto _ : state) {
     benchmark::DoNotOptimize(me::floorEndAlong(path, maps().terrain_fine, c));
   }

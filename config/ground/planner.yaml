@@ -21,6 +21,8 @@ handoff:
   max_attempts: 20
 footprint_length_m: 0.99       # Husky bounding box B_G (paper §III-A)
 footprint_width_m: 0.67
+beyond_floor_ahead_m: 1.0      # Φ past a floor's end (a ledge, a pit): the drone's view 1 m out over the edge...
+beyond_floor_pitch_rad: 0.7854 # ...looking down 45°, into the shadow the edge casts for the Husky's LiDAR
 local_graph:
   half_extent_xy_m: 10.0       # the 20 m box of the paper's experiments
   max_nodes: 600
@@ -51,8 +53,12 @@ deployment:
   approach_min_m: 1.0          #   (ranked with the confident paths by utility; no false zones)
   zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put seed 7's zone 1.47 m back)
   zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
-  zone_floor_clearance_m: 0.8  # and this far before the floor under the path ends (a pit's rim); 0 = off
-  zone_floor_max_gap_m: 1.5    # unknown floor bridged as LiDAR ring gaps when floor at its height follows
+floor_rule:                    # the observed-floor rule (docs/graph_planner_node.md): sent only over observed, continuous floor
+  max_step_m: 0.25             # a fall or rise of the floor larger than this ends it (a ledge, a pit, a platform's side)
+  max_gap_m: 0.5               # unknown floor between floor at one height read as a ring gap; longer is unobserved
+  track_offset_m: 0.3          # the wheel tracks are sampled too, this far either side of the path
+  reach_ahead_m: 0.5           # the last node's footprint reaches half the Husky's length ahead
+  clearance_m: 0.8             # a node is driven to only with this much observed floor beyond it (half length + 0.2 m gap fill + margin)
 tsdf:
   voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
   voxels_per_side: 8

@@ -20,8 +20,6 @@ void DeploymentDetectorConfig::validate() const {
   check(approach_min_m, GE, 0.0, "approach_min_m");
   check(zone_setback_m, GE, 0.0, "zone_setback_m");
   checkInRange(zone_max_unknown, 0.0, 1.0, "zone_max_unknown");
-  check(zone_floor_clearance_m, GE, 0.0, "zone_floor_clearance_m");
-  check(zone_floor_max_gap_m, GE, 0.0, "zone_floor_max_gap_m");
 }
 
 const char* decisionName(Decision d) {
@@ -75,20 +73,26 @@ bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
   return unknown < 1.0 && unknown <= max_unknown;
 }
 
-/// The last node before p's first critical one whose terrain is mapped (at most `max_unknown` of
-/// its footprint unmapped), that is at least `setback_m` of path before it and at least
-/// `floor_clearance_m` of path before the end of the floor under p (else the root).
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, const DeploymentDetectorConfig& c) {
-  const std::size_t critical = p.confidence.first_critical;
-  if (critical == 0) return 0;
-  std::size_t zone = critical - 1;
-  double before = segmentLength(p, zone);  // path from the zone node to the critical one
+/// The node the robot cannot drive past on p: its first critical node if p is penalized, else
+/// the node at which its floor ends (EvaluatedPath::floor_barrier), else kNoNode.
+std::size_t barrierIndex(const EvaluatedPath& p) {
+  if (p.confidence.penalized && p.confidence.first_critical < p.node_ids.size()) {
+    return p.confidence.first_critical;
+  }
+  return p.floor_barrier < p.node_ids.size() ? p.floor_barrier : EvaluatedPath::kNoNode;
+}
+
+/// The last node before `barrier` whose terrain is mapped (at most `max_unknown` of its footprint
+/// unmapped), that is at least `setback_m` of path before it and within p's drivable length (the
+/// observed-floor rule), else the root.
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
+                                    const DeploymentDetectorConfig& c) {
+  if (barrier == 0) return 0;
+  std::size_t zone = barrier - 1;
+  double before = segmentLength(p, zone);  // path from the zone node to the barrier
   double to_zone = lengthTo(p, zone);
-  const auto tooNearTheFloorsEnd = [&] {
-    return c.zone_floor_clearance_m > 0.0 && to_zone + c.zone_floor_clearance_m > p.floor_end_m;
-  };
   while (zone > 0 && (!mappedEnough(p, zone, c.zone_max_unknown) || before < c.zone_setback_m ||
-                      tooNearTheFloorsEnd())) {
+                      !(to_zone <= p.drivable_m))) {
     --zone;
     before += segmentLength(p, zone);
     to_zone -= segmentLength(p, zone);
@@ -96,16 +100,21 @@ std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, const DeploymentDete
   return zone;
 }
 
-/// The first critical node's terrain is mapped at all (T^g is finite there).
-bool barrierObserved(const EvaluatedPath& p) {
-  const std::size_t critical = p.confidence.first_critical;
-  return critical >= p.terrain_unknown_fraction.size() ||
-         p.terrain_unknown_fraction[critical] < 1.0;
+/// The barrier node's terrain is observed: its T^g is finite there, or the floor ends there at
+/// an observed drop or rise.
+bool barrierObserved(const EvaluatedPath& p, std::size_t barrier) {
+  if (barrier == p.floor_barrier && p.floor_end.observed()) return true;
+  if (p.confidence.penalized && barrier == p.confidence.first_critical) {
+    return barrier >= p.terrain_unknown_fraction.size() ||
+           p.terrain_unknown_fraction[barrier] < 1.0;
+  }
+  return false;  // the floor ends on unobserved floor
 }
 }  // namespace
 
-bool DeploymentDetector::mustApproach(const EvaluatedPath& p, std::size_t zone) const {
-  return config_.approach_unobserved && !barrierObserved(p) &&
+bool DeploymentDetector::mustApproach(const EvaluatedPath& p, std::size_t barrier,
+                                      std::size_t zone) const {
+  return config_.approach_unobserved && !barrierObserved(p, barrier) &&
          lengthTo(p, zone) >= config_.approach_min_m;
 }
 
@@ -119,14 +128,23 @@ double DeploymentDetector::exploreUtility(const EvaluatedPath& p, double confide
 bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t i,
                                             DecisionResult* out) const {
   if (p.confidence.penalized || p.confidence.confidence < config_.go_threshold) return false;
+  // The observed-floor rule: driven only as far as its floor is observed. A path whose drivable
+  // part ends nearer than approach_min_m cannot be followed: the robot is as near as it gets to
+  // the unobserved floor, and the floor's end is a barrier (tryDeploy).
+  const std::size_t end = std::min(p.node_ids.size(), drivableNodes(p.positions, p.drivable_m));
+  if (end < p.node_ids.size() && lengthTo(p, end - 1) < config_.approach_min_m) return false;
   *out = DecisionResult{};
   out->decision = Decision::kExplore;
   out->path_index = i;
-  out->follow_end = p.node_ids.size();
+  out->follow_end = end;
   out->utility = exploreUtility(p, p.confidence.confidence, maxFrontierGain(p, 0));
   std::ostringstream os;
   os << "confident path " << i << ": Pi_C " << p.confidence.confidence
      << " >= " << config_.go_threshold;
+  if (end < p.node_ids.size()) {
+    os << ", driven " << lengthTo(p, end - 1) << " m to its floor's end ("
+       << floorEndKindName(p.floor_end.kind) << " at " << p.floor_end.at_m << " m)";
+  }
   out->reason = os.str();
   return true;
 }
@@ -134,8 +152,8 @@ bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t 
 bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i,
                                            DecisionResult* out) const {
   if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) return false;
-  const std::size_t end = lastMappedBeforeBarrier(p, config_);
-  if (!mustApproach(p, end)) return false;
+  const std::size_t end = lastMappedBeforeBarrier(p, p.confidence.first_critical, config_);
+  if (!mustApproach(p, p.confidence.first_critical, end)) return false;
   const double gain = maxFrontierGain(p, p.confidence.first_critical);
   if (!(gain >= config_.phi_deploy)) return false;
   *out = DecisionResult{};
@@ -195,18 +213,22 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
   bool found = false;
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const auto& p = paths[i];
-    if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) continue;
-    const std::size_t critical = p.confidence.first_critical;
-    // The zone: the last confident node before the barrier that stands on mapped terrain, so the
-    // robot can drive to it. Unknown terrain reads as confident (C >= 0.984 with the shipped
-    // unknown values): without this, the zone of a barrier beyond an unobserved pit floor lay
-    // over the pit, and the Husky drove to its edge and stopped there.
-    const std::size_t zone = lastMappedBeforeBarrier(p, config_);
+    // The barrier: the first critical node, or where the floor ends on a path that is confident
+    // but cannot be driven nearer to its unobserved floor (a ledge whose lower floor is out of
+    // the elevation map's band, a pit too deep to see into).
+    const std::size_t critical = barrierIndex(p);
+    if (critical >= p.node_ids.size()) continue;
+    // The zone: the last confident node before the barrier that stands on mapped terrain within
+    // the path's drivable length, so the robot can drive to it. Unknown terrain reads as
+    // confident (C >= 0.984 with the shipped unknown values): without this, the zone of a barrier
+    // beyond an unobserved pit floor lay over the pit, and the Husky drove to its edge.
+    const std::size_t zone = lastMappedBeforeBarrier(p, critical, config_);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
-    // approaches it to look (approachCandidate), unless it is as near as it can get.
-    if (mustApproach(p, zone)) continue;
+    // approaches it to look (approachCandidate, or a confident path's drivable part), unless it
+    // is as near as it can get.
+    if (mustApproach(p, critical, zone)) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;
@@ -220,9 +242,19 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     }
     r.utility = gain;
     std::ostringstream os;
-    os << "path " << i << " penalized at node " << p.node_ids[critical] << " (C "
-       << p.node_confidence[critical] << (barrierObserved(p) ? "" : ", terrain unknown")
-       << "), frontier gain beyond " << gain << " >= phi_deploy " << config_.phi_deploy;
+    os << "path " << i;
+    if (p.confidence.penalized && critical == p.confidence.first_critical) {
+      os << " penalized at node " << p.node_ids[critical] << " (C " << p.node_confidence[critical]
+         << (barrierObserved(p, critical) ? "" : ", terrain unknown");
+      if (critical == p.floor_barrier && p.floor_end.observed()) {
+        os << ", the floor ends: " << floorEndKindName(p.floor_end.kind);
+      }
+      os << ")";
+    } else {
+      os << ": its floor ends at node " << p.node_ids[critical] << " ("
+         << floorEndKindName(p.floor_end.kind) << ", no nearer look)";
+    }
+    os << ", frontier gain beyond " << gain << " >= phi_deploy " << config_.phi_deploy;
     r.reason = os.str();
     *out = r;
     found = true;

@@ -4,52 +4,149 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
 
 namespace me {
 
-void FloorEndConfig::validate() const {
+void FloorRuleConfig::validate() const {
   check(step_m, GT, 0.0, "step_m");
   check(max_gap_m, GE, 0.0, "max_gap_m");
-  check(max_drop_m, GE, 0.0, "max_drop_m");
+  check(max_step_m, GT, 0.0, "max_step_m");
+  check(track_offset_m, GE, 0.0, "track_offset_m");
+  check(reach_ahead_m, GE, 0.0, "reach_ahead_m");
+  check(clearance_m, GE, 0.0, "clearance_m");
 }
 
-double floorEndAlong(const Path3d& path, const TerrainMap& terrain, const FloorEndConfig& config) {
-  config.validate();
-  constexpr double kNone = std::numeric_limits<double>::infinity();
-  std::optional<double> last_height;  // of the last known sample
-  std::optional<double> gap_start;    // path length where the current unknown stretch began
-  double s0 = 0.0;                    // path length at the current segment's start
-  const auto sample = [&](const Vec3d& p, double s) -> std::optional<double> {
-    const std::optional<double> h = terrain.groundHeight(p.x(), p.y(), p.z());
+const char* floorEndKindName(FloorEnd::Kind k) {
+  switch (k) {
+    case FloorEnd::Kind::kNone:
+      return "none";
+    case FloorEnd::Kind::kUnobserved:
+      return "unobserved floor";
+    case FloorEnd::Kind::kDrop:
+      return "drop";
+    case FloorEnd::Kind::kRise:
+      return "rise";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// The floor along one line (the centre line or a wheel track), fed sample by sample.
+class FloorLine {
+ public:
+  FloorLine(const FloorRuleConfig& c, bool rises_end_it) : c_(c), rises_(rises_end_it) {}
+
+  /// The floor's end at this sample (path length s, floor height h), if it ends here.
+  std::optional<FloorEnd> sample(double s, const std::optional<double>& h) {
     if (!h) {
-      if (!last_height) return std::nullopt;  // not yet on seen floor
-      if (!gap_start) gap_start = s;
-      if (s - *gap_start > config.max_gap_m) return *gap_start;
+      if (!last_) return std::nullopt;  // not yet on seen floor
+      if (!gap_start_) gap_start_ = s;
+      if (s - *gap_start_ > c_.max_gap_m) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
       return std::nullopt;
     }
-    if (last_height && *last_height - *h > config.max_drop_m) return gap_start ? *gap_start : s;
-    last_height = h;
-    gap_start.reset();
+    if (last_) {
+      const double change = *h - *last_;
+      const double at = gap_start_ ? *gap_start_ : s;
+      if (change < -c_.max_step_m) return end(at, FloorEnd::Kind::kDrop);
+      if (rises_ && change > c_.max_step_m) return end(at, FloorEnd::Kind::kRise);
+    }
+    last_ = h;
+    gap_start_.reset();
     return std::nullopt;
-  };
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    if (!path[k].allFinite()) return s0;
+  }
+  /// The end at the line's end: a stretch of unknown floor that runs to it.
+  std::optional<FloorEnd> finish() const {
+    if (gap_start_) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
+    return std::nullopt;
+  }
+
+ private:
+  static FloorEnd end(double at, FloorEnd::Kind kind) {
+    FloorEnd e;
+    e.at_m = at;
+    e.kind = kind;
+    return e;
+  }
+  const FloorRuleConfig& c_;
+  bool rises_;
+  std::optional<double> last_;       // height of the last known sample
+  std::optional<double> gap_start_;  // path length where the current unknown stretch began
+};
+
+/// The unit normal (left) of the xy direction a→b, or zero for a vertical or empty segment.
+Vec3d leftOf(const Vec3d& a, const Vec3d& b) {
+  const Vec2d d = (b - a).head<2>();
+  const double n = d.norm();
+  return n > 1e-9 ? Vec3d(-d.y() / n, d.x() / n, 0.0) : Vec3d::Zero();
+}
+
+/// The floor's end along `path` offset sideways by `offset` (left > 0), or kNone.
+FloorEnd lineEnd(const Path3d& path, const TerrainMap& terrain, const FloorRuleConfig& c,
+                 double offset, bool rises_end_it) {
+  FloorLine line(c, rises_end_it);
+  FloorEnd none;
+  const auto at = [&](const Vec3d& p) { return terrain.groundHeight(p.x(), p.y(), p.z()); };
+  // The segments, and the footprint's reach past the last node along the last heading.
+  Path3d pts = path;
+  if (path.size() >= 2 && c.reach_ahead_m > 0.0) {
+    const Vec3d d = path.back() - path[path.size() - 2];
+    const double run = d.head<2>().norm();
+    if (run > 1e-9) {
+      pts.push_back(path.back() + Vec3d(d.x(), d.y(), 0.0) * (c.reach_ahead_m / run));
+    }
+  }
+  double s0 = 0.0;  // path length at the current segment's start
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (!pts[k].allFinite()) {
+      none.at_m = s0;
+      none.kind = FloorEnd::Kind::kUnobserved;
+      return none;
+    }
     if (k == 0) {
-      if (const auto end = sample(path[0], 0.0)) return *end;
+      const Vec3d side = pts.size() > 1 ? leftOf(pts[0], pts[1]) : Vec3d::Zero();
+      if (const auto e = line.sample(0.0, at(pts[0] + side * offset))) return *e;
       continue;
     }
-    const Vec3d a = path[k - 1], b = path[k];
+    const Vec3d a = pts[k - 1], b = pts[k];
+    const Vec3d side = leftOf(a, b) * offset;
     const double len = (b - a).norm();
-    const int pieces = std::max(1, static_cast<int>(std::ceil(len / config.step_m)));
+    const int pieces = std::max(1, static_cast<int>(std::ceil(len / c.step_m)));
     for (int i = 1; i <= pieces; ++i) {
       const double t = static_cast<double>(i) / pieces;
-      if (const auto end = sample(a + (b - a) * t, s0 + len * t)) return *end;
+      if (const auto e = line.sample(s0 + len * t, at(a + (b - a) * t + side))) return *e;
     }
     s0 += len;
   }
-  return gap_start ? *gap_start : kNone;  // a stretch of unknown floor runs to the path's end
+  if (const auto e = line.finish()) return *e;
+  return none;
+}
+
+}  // namespace
+
+FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
+                       const FloorRuleConfig& config) {
+  config.validate();
+  FloorEnd first = lineEnd(path, terrain, config, 0.0, true);
+  if (config.track_offset_m > 0.0) {
+    for (const double side : {config.track_offset_m, -config.track_offset_m}) {
+      const FloorEnd e = lineEnd(path, terrain, config, side, false);
+      if (e.at_m < first.at_m) first = e;
+    }
+  }
+  return first;
+}
+
+std::size_t drivableNodes(const Path3d& path, double drivable_m) {
+  if (path.empty()) return 0;
+  std::size_t n = 1;
+  double along = 0.0;
+  for (; n < path.size(); ++n) {
+    along += (path[n] - path[n - 1]).norm();
+    if (!(along <= drivable_m)) break;
+  }
+  return n;
 }
 
 }  // namespace me

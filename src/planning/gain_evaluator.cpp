@@ -19,8 +19,15 @@ GainEvaluator::GainEvaluator(const GainEvaluatorConfig& config) : config_(config
   config_.validate();
 }
 
-double GainEvaluator::gain(const Vec3d& p, double yaw, const VolumetricMap& map) {
+double GainEvaluator::gain(const Vec3d& p, double yaw, const VolumetricMap& map,
+                           double pitch_down) {
   const Vec3d sensor = p + Vec3d(0, 0, config_.sensor_height_m);
+  if (pitch_down != 0.0) {
+    ++misses_;
+    Transform T = makeTransformXyzYaw(sensor.x(), sensor.y(), sensor.z(), yaw);
+    T.linear() = T.linear() * Eigen::AngleAxisd(pitch_down, Vec3d::UnitY()).toRotationMatrix();
+    return volumetricGain(map.frustumCounts(T), config_.gain);
+  }
   if (!config_.use_cache) {
     ++misses_;
     return volumetricGain(

@@ -36,6 +36,9 @@ void HierarchicalPlannerConfig::validate() const {
   confidence.validate();
   deployment.validate();
   global_graph.validate();
+  floor_rule.validate();
+  checkInRange(beyond_floor_pitch_rad, 0.0, M_PI / 2, "beyond_floor_pitch_rad");
+  check(beyond_floor_ahead_m, GE, 0.0, "beyond_floor_ahead_m");
   check(footprint_length_m, GT, 0.0, "footprint_length_m");
   check(footprint_width_m, GT, 0.0, "footprint_width_m");
   check(shortcut_radius_m, GT, 0.0, "shortcut_radius_m");
@@ -57,6 +60,7 @@ std::vector<CandidatePath> PlanResult::candidatePaths() const {
 namespace {
 HierarchicalPlannerConfig withMode(HierarchicalPlannerConfig c) {
   c.local_graph.mode = c.mode;
+  c.local_graph.floor_step_m = c.floor_rule.max_step_m;  // one step limit for graph and paths
   return c;
 }
 double secondsSince(const ScopedTimer& t) { return t.elapsedS(); }
@@ -96,7 +100,10 @@ IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
     const auto path = tree.pathTo(f);
     for (std::size_t i = 1; i < path.size(); ++i) {
       const std::size_t a = pwIndex(path[i - 1]), b = pwIndex(path[i]);
-      if (edges.insert(pairKey(a, b)).second) pw.addEdge(a, b);
+      if (edges.insert(pairKey(a, b)).second) {
+        pw.addEdge(a, b,
+                   local_builder_.edgeWeight(pw.nodes[a].position, pw.nodes[b].position, terrain));
+      }
     }
     pw_frontiers->push_back(pwIndex(f));
   }
@@ -108,7 +115,7 @@ IndexedGraph HierarchicalPlanner::buildPathways(const IndexedGraph& local,
     for (std::size_t j : index.radiusSearch(positions[i], config_.shortcut_radius_m, 32)) {
       if (j == i || !edges.insert(pairKey(i, j)).second) continue;
       if (local_builder_.edgeAllowed(positions[i], positions[j], terrain, volume)) {
-        pw.addEdge(i, j);
+        pw.addEdge(i, j, local_builder_.edgeWeight(positions[i], positions[j], terrain));
       }
     }
   }
@@ -148,6 +155,22 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
                                        const VolumetricMap& volume, IndexedGraph* candidate,
                                        const std::vector<std::size_t>& candidate_index) {
   const std::size_t n = path->positions.size();
+  const bool ground = config_.mode == PlannerMode::kGround;
+  if (ground) {
+    // The observed-floor rule: where the floor under the path (and its last footprint) ends, how
+    // far the robot may be sent, and the node whose footprint reaches that end.
+    const FloorRuleConfig& fr = config_.floor_rule;
+    path->floor_end = floorEndAlong(path->positions, *terrain, fr);
+    path->drivable_m = drivableLength(path->floor_end, fr);
+    double along = 0.0;
+    for (std::size_t k = 0; k < n && std::isfinite(path->floor_end.at_m); ++k) {
+      if (k > 0) along += (path->positions[k] - path->positions[k - 1]).norm();
+      if (along + fr.reach_ahead_m >= path->floor_end.at_m) {
+        path->floor_barrier = k;
+        break;
+      }
+    }
+  }
   for (std::size_t k = 0; k < n; ++k) {
     GraphNode& node = candidate->nodes[candidate_index[k]];
     // The footprint is yawed along the path (towards the next node; the last keeps the heading).
@@ -159,10 +182,12 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
     }
     node.yaw = std::atan2(d.y(), d.x());
     double c;
-    if (config_.mode == PlannerMode::kGround) {
+    if (ground) {
       const FootprintTrav t = footprintTrav(PlanarPose{node.position, node.yaw}, *terrain, volume);
       node.trav_geometric = t.geometric;
       node.trav_semantic = t.semantic;
+      // A floor that ends at an observed drop or rise is a barrier exactly like stairs: T^g 0.
+      if (k == path->floor_barrier && path->floor_end.observed()) node.trav_geometric = 0.0f;
       c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
       path->terrain_unknown_fraction.push_back(t.geometric_unknown);
     } else {
@@ -171,21 +196,12 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
     node.confidence = static_cast<float>(c);
     path->node_confidence.push_back(c);
   }
-  path->confidence = config_.mode == PlannerMode::kGround
-                         ? confidence_.pathConfidence(path->node_confidence)
-                         : PathConfidence{1.0, false, PathConfidence::kNone, 1.0};
-  // Only a penalized path's zone (or approach end) is placed before the floor's end.
-  if (config_.mode == PlannerMode::kGround && path->confidence.penalized &&
-      config_.deployment.zone_floor_clearance_m > 0.0) {
-    FloorEndConfig fc;
-    fc.max_gap_m = config_.deployment.zone_floor_max_gap_m;
-    fc.max_drop_m = config_.local_graph.floor.max_rise_m;
-    path->floor_end_m = floorEndAlong(path->positions, *terrain, fc);
-  }
+  path->confidence = ground ? confidence_.pathConfidence(path->node_confidence)
+                            : PathConfidence{1.0, false, PathConfidence::kNone, 1.0};
 }
 
-void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume,
-                                            PlanResult* r) {
+void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const TerrainMap* terrain,
+                                            const VolumetricMap& volume, PlanResult* r) {
   global_.addRobotPosition(robot.position, &next_node_id_);
   global_.revalidate([&](const GraphNode& n) {
     return insideAny(keepOuts(), n.position) ? -std::numeric_limits<double>::infinity()
@@ -209,6 +225,14 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Volum
       // Stay with this target next cycle too, unless a local path leads on near it.
       detector_.commitTo(r->repositioning ? std::optional<Vec3d>(r->repositioning->back())
                                           : std::nullopt);
+      // The observed-floor rule holds for a repositioning too: it is driven as far as the terrain
+      // map has observed its floor, and planned on from there.
+      if (r->repositioning && config_.mode == PlannerMode::kGround && terrain != nullptr) {
+        const FloorEnd end = floorEndAlong(*r->repositioning, *terrain, config_.floor_rule);
+        r->repositioning->resize(
+            std::min(r->repositioning->size(),
+                     drivableNodes(*r->repositioning, drivableLength(end, config_.floor_rule))));
+      }
       r->status = r->repositioning ? PlannerStatus::kRepositioning : PlannerStatus::kComplete;
       break;
   }
@@ -238,7 +262,7 @@ std::optional<NavigationGraph> HierarchicalPlanner::unifiedGraph(const PlanResul
 }
 
 EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>& path,
-                                                  const IndexedGraph& pathways, double length_m,
+                                                  const IndexedGraph& pathways,
                                                   const TerrainMap* terrain,
                                                   const VolumetricMap& volume,
                                                   const CandidateBuild& out) {
@@ -278,9 +302,34 @@ EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>
     if (it == out.to_c->end()) it = out.to_c->emplace(path[k], candidate.addNode(pw_node)).first;
     append(it->second);
   }
-  ep.length_m = length_m;
+  ep.length_m = 0.0;  // metres driven (the searches' weights also count floor steps)
+  for (std::size_t k = 1; k < ep.positions.size(); ++k) {
+    ep.length_m += (ep.positions[k] - ep.positions[k - 1]).norm();
+  }
   evaluatePath(&ep, terrain, volume, &candidate, c_index);
   return ep;
+}
+
+double HierarchicalPlanner::edgeViewGain(const GraphNode& node, const TerrainMap& terrain,
+                                         const VolumetricMap& volume) {
+  const double run = config_.beyond_floor_ahead_m;
+  if (!(run > 0.0)) return -std::numeric_limits<double>::infinity();
+  const Vec3d ahead = node.position + run * Vec3d(std::cos(node.yaw), std::sin(node.yaw), 0.0);
+  const Vec3d& p = node.position;
+  const std::optional<double> here = terrain.groundHeight(p.x(), p.y(), p.z());
+  if (!here) return -std::numeric_limits<double>::infinity();  // not on observed floor
+  const std::optional<double> there = terrain.groundHeight(ahead.x(), ahead.y(), ahead.z());
+  // An edge: floor more than a step lower ahead, or none where the map covers (outside its
+  // window the floor is merely not mapped yet).
+  if (there ? *here - *there <= config_.floor_rule.max_step_m
+            : !terrain.covers(ahead.x(), ahead.y())) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  // The aerial robot can hover there only in observed free space (not in a wall's rock).
+  if (!volume.isFree(ahead, config_.local_graph.collision_radius_m)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  return gains_.gain(ahead, node.yaw, volume, config_.beyond_floor_pitch_rad);
 }
 
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
@@ -298,6 +347,10 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
     GraphNode& node = r.local.nodes[i];
     node.volumetric_gain = static_cast<float>(gains_.gain(node.position, node.yaw, volume));
+    if (i != 0 && config_.mode == PlannerMode::kGround) {
+      node.volumetric_gain = static_cast<float>(
+          std::max<double>(node.volumetric_gain, edgeViewGain(node, *terrain, volume)));
+    }
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
   }
   r.timing.gains_s = secondsSince(gain_timer);
@@ -355,8 +408,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
         std::unordered_map<std::size_t, std::size_t> scratch_to_c;
         std::unordered_set<std::uint64_t> scratch_edges;
         const EvaluatedPath trial =
-            buildCandidate(pw_paths[k], r.pathways, pw_tree.distance[pw_paths[k].back()], terrain,
-                           volume, CandidateBuild{&scratch, &scratch_to_c, &scratch_edges});
+            buildCandidate(pw_paths[k], r.pathways, terrain, volume,
+                           CandidateBuild{&scratch, &scratch_to_c, &scratch_edges});
         if (!trial.confidence.penalized) {
           chosen = k;
           break;
@@ -364,8 +417,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
       }
     }
     const auto& path = pw_paths[chosen];
-    r.paths.push_back(buildCandidate(path, r.pathways, pw_tree.distance[path.back()], terrain,
-                                     volume, CandidateBuild{&r.candidate, &to_c, &c_edges}));
+    r.paths.push_back(buildCandidate(path, r.pathways, terrain, volume,
+                                     CandidateBuild{&r.candidate, &to_c, &c_edges}));
   }
   r.timing.confidence_s = secondsSince(confidence_timer);
 
@@ -387,7 +440,7 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   } else {
     zone_id_.reset();
   }
-  updateGlobalGraph(robot, volume, &r);
+  updateGlobalGraph(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr, volume, &r);
   r.timing.total_s = secondsSince(total);
   return r;
 }

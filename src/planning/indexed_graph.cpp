@@ -17,7 +17,8 @@ NavigationGraph IndexedGraph::toNavigationGraph(GraphLevel level, const Header& 
   g.nodes = nodes;
   g.edges.reserve(graph.edgeCount());
   for (const auto& e : graph.edges()) {
-    g.edges.push_back({nodes[e.a].id, nodes[e.b].id, static_cast<float>(e.weight)});
+    const double length = (nodes[e.a].position - nodes[e.b].position).norm();
+    g.edges.push_back({nodes[e.a].id, nodes[e.b].id, static_cast<float>(length)});
   }
   return g;
 }

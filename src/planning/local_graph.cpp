@@ -3,7 +3,9 @@
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/planning/point_index.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -25,6 +27,8 @@ void LocalGraphConfig::validate() const {
   check(floor.radius_m, GE, 0.0, "floor_radius_m");
   check(floor.max_rise_m, GT, 0.0, "floor_max_rise_m");
   checkInRange(floor.min_trav, 0.0, 1.0, "floor_min_trav");
+  check(floor_step_m, GT, 0.0, "floor_step_m");
+  check(step_edge_cost, GE, 1.0, "step_edge_cost");
 }
 
 LocalGraphBuilder::LocalGraphBuilder(const LocalGraphConfig& config)
@@ -68,6 +72,27 @@ bool LocalGraphBuilder::floorClear(const Vec3d& a, const Vec3d& b, const Terrain
   }
   const Vec3d down(0.0, 0.0, config_.node_height_m);
   return !terrain->floorObstructed(a - down, b - down, config_.floor, from_root);
+}
+
+double LocalGraphBuilder::edgeWeight(const Vec3d& a, const Vec3d& b,
+                                     const TerrainMap* terrain) const {
+  const double length = (b - a).norm();
+  if (config_.mode != PlannerMode::kGround || terrain == nullptr || config_.step_edge_cost <= 1.0) {
+    return length;
+  }
+  // The floor along the edge every 5 cm; unknown samples are skipped (the observed-floor rule
+  // judges unknown floor on the paths).
+  constexpr double kStep = 0.05;
+  const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).head<2>().norm() / kStep)));
+  std::optional<double> last;
+  for (int i = 0; i <= pieces; ++i) {
+    const Vec3d p = a + (b - a) * (static_cast<double>(i) / pieces);
+    const std::optional<double> h = terrain->groundHeight(p.x(), p.y(), p.z());
+    if (!h) continue;
+    if (last && std::abs(*h - *last) > config_.floor_step_m) return length * config_.step_edge_cost;
+    last = h;
+  }
+  return length;
 }
 
 bool LocalGraphBuilder::edgeClear(const Vec3d& a, const Vec3d& b,
@@ -171,7 +196,7 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
       const bool allowed = i == 0   ? rootEdgeAllowed(positions[0], positions[j], terrain, volume)
                            : j == 0 ? rootEdgeAllowed(positions[0], positions[i], terrain, volume)
                                     : edgeAllowed(positions[i], positions[j], terrain, volume);
-      if (allowed) g.addEdge(i, j);
+      if (allowed) g.addEdge(i, j, edgeWeight(positions[i], positions[j], terrain));
     }
   }
   return g;

@@ -77,9 +77,15 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/approach_unobserved", &d.approach_unobserved)
       .optional("deployment/approach_min_m", &d.approach_min_m)
       .optional("deployment/zone_setback_m", &d.zone_setback_m)
-      .optional("deployment/zone_max_unknown", &d.zone_max_unknown)
-      .optional("deployment/zone_floor_clearance_m", &d.zone_floor_clearance_m)
-      .optional("deployment/zone_floor_max_gap_m", &d.zone_floor_max_gap_m);
+      .optional("deployment/zone_max_unknown", &d.zone_max_unknown);
+
+  FloorRuleConfig& f = c.floor_rule;
+  p->optional("floor_rule/step_m", &f.step_m)
+      .optional("floor_rule/max_gap_m", &f.max_gap_m)
+      .optional("floor_rule/max_step_m", &f.max_step_m)
+      .optional("floor_rule/track_offset_m", &f.track_offset_m)
+      .optional("floor_rule/reach_ahead_m", &f.reach_ahead_m)
+      .optional("floor_rule/clearance_m", &f.clearance_m);
 
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)
@@ -93,7 +99,9 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("footprint_width_m", &c.footprint_width_m)
       .optional("shortcut_radius_m", &c.shortcut_radius_m)
       .optional("max_frontier_paths", &c.max_frontier_paths)
-      .optional("eval_spacing_m", &c.eval_spacing_m);
+      .optional("eval_spacing_m", &c.eval_spacing_m)
+      .optional("beyond_floor_ahead_m", &c.beyond_floor_ahead_m)
+      .optional("beyond_floor_pitch_rad", &c.beyond_floor_pitch_rad);
 
   TsdfVolumetricMap::Config& v = out->volume;
   p->optional("tsdf/unknown_is_occupied", &v.queries.unknown_is_occupied)

@@ -24,6 +24,7 @@
 #include "marsupial_explorer/planning/tsdf_volumetric_map.h"
 #include "marsupial_explorer/sim/ground_truth.h"
 #include "marsupial_explorer/sim/lidar_model.h"
+#include "marsupial_explorer/sim/reachability.h"
 #include "marsupial_explorer/sim/robot_model.h"
 #include "marsupial_explorer/sim/world.h"
 #include "marsupial_explorer/tsdf/layer.h"
@@ -85,6 +86,15 @@ inline SimScenario tunnelJunctionScenario() {
 inline SimScenario mixedTerrainScenario() {
   SimScenario s{"mixed_terrain", {}, Vec3d(18.5, 10.0, M_PI / 2)};
   for (double y = 6.0; y <= 10.01; y += 2.0) s.scan_poses.emplace_back(18.5, y, M_PI / 2);
+  return s;
+}
+
+/// drop_cavern's last leg east along y = 19 towards the 3.5 m ledge at x = 20 (a negative
+/// obstacle: the floor ends), scanned from x = 10 on; plans from `plan_x`.
+inline SimScenario dropCavernScenario(double plan_x) {
+  SimScenario s{"drop_cavern", {}, Vec3d(plan_x, 19.0, 0.0)};
+  for (double x = 10.0; x <= plan_x + 0.01; x += 1.0) s.scan_poses.emplace_back(x, 19.0, 0.0);
+  if (s.scan_poses.back().x() < plan_x - 0.01) s.scan_poses.emplace_back(plan_x, 19.0, 0.0);
   return s;
 }
 
@@ -194,7 +204,11 @@ inline std::string describePlan(const PlanResult& r) {
     for (double c : p.node_confidence) cmin = std::min(cmin, c);
     s << " [end (" << e.x() << ", " << e.y() << ", " << e.z() << ") len " << p.length_m << " Pi_C "
       << p.confidence.confidence << " minC " << cmin << " phi " << phi
-      << (p.confidence.penalized ? " penalized" : "") << "]";
+      << (p.confidence.penalized ? " penalized" : "");
+    if (std::isfinite(p.floor_end.at_m)) {
+      s << " floor " << floorEndKindName(p.floor_end.kind) << " at " << p.floor_end.at_m;
+    }
+    s << "]";
   }
   if (r.deployment) {
     const Vec3d z = r.deployment->position;
@@ -314,6 +328,55 @@ inline bool mixedTerrainPasses(const PlanResult& r, const GroundTruth& gt, std::
       wet[r.decision.path_index] >= 1.0) {
     *why = std::string("the robot does not follow a dry route (") +
            decisionName(r.decision.decision) + ")";
+    return false;
+  }
+  return true;
+}
+
+/// The part of the decided path the robot is sent along (nodes [0, follow_end), or the
+/// repositioning path), empty when it stays.
+inline Path3d followedPath(const PlanResult& r) {
+  if (r.status == PlannerStatus::kRepositioning && r.repositioning) return *r.repositioning;
+  if (r.decision.decision == Decision::kNoPath || r.decision.path_index >= r.paths.size())
+    return {};
+  const Path3d& p = r.paths[r.decision.path_index].positions;
+  return Path3d(p.begin(), p.begin() + std::min(p.size(), r.decision.follow_end));
+}
+
+/// The safety invariant against the ground truth: every node the robot is sent to (body centre
+/// 0.6 m above its floor) has a footprint the simulated Husky can stand on, on the floor it
+/// drives on (Reachability from the world's start: no drop, step or wall under its disc).
+inline bool followedPathSafe(const PlanResult& r, const World& world, std::string* why) {
+  const Reachability reach(RobotModel::husky().reachabilityConfig(0.1));
+  const ReachabilityMap map = reach.compute(world, world.info().start_W);
+  for (const Vec3d& p : followedPath(r)) {
+    const Vec3d floor = p - Vec3d(0.0, 0.0, 0.6);
+    if (!map.isReachable(floor, 0.3)) {
+      std::ostringstream s;
+      s << "the robot is sent to (" << p.x() << ", " << p.y() << ", " << floor.z()
+        << "), where it cannot stand";
+      *why = s.str();
+      return false;
+    }
+  }
+  return true;
+}
+
+/// drop_cavern near the ledge: the robot is never sent over it, and it deploys within 2 m of the
+/// ledge (x = 20 on y = 19).
+inline bool dropCavernDeploys(const PlanResult& r, std::string* why) {
+  if (!followedPathSafe(
+          r, World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/drop_cavern.yaml"),
+          why)) {
+    return false;
+  }
+  if (r.decision.decision != Decision::kDeploy || !r.deployment) {
+    *why = std::string("no deployment zone (") + decisionName(r.decision.decision) + ")";
+    return false;
+  }
+  const double d = (r.deployment->position.head<2>() - Vec2d(20.0, 19.0)).norm();
+  if (d > 2.0) {
+    *why = "deployment zone " + std::to_string(d) + " m from the ledge";
     return false;
   }
   return true;

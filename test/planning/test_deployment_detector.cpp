@@ -198,41 +198,69 @@ TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
 
 // A zone over a pit's rim: the rim half of its footprint reads as drivable, but the floor under
 // the path ends 0.25 m past it. The Husky parked there would have its front over the drop, so the
-// zone keeps zone_floor_clearance_m of path before the floor's end; so does an approach's end.
-TEST_F(DetectorTest, TheZoneKeepsItsClearanceFromTheFloorsEnd) {
+// zone stays within the path's drivable length (the observed-floor rule: the floor's end less
+// its 0.8 m clearance); so does an approach's end.
+TEST_F(DetectorTest, TheZoneStaysWithinThePathsDrivableLength) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
   dc.zone_setback_m = 0.0;
-  EXPECT_DOUBLE_EQ(DeploymentDetectorConfig{}.zone_floor_clearance_m, 0.8);
+  EXPECT_DOUBLE_EQ(FloorRuleConfig{}.clearance_m, 0.8);
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
-  paths[0].floor_end_m = 3.25;  // nodes 1 m apart: node 3 is 0.25 m before it, node 2 1.25 m
+  paths[0].drivable_m = 3.25 - 0.8;  // nodes 1 m apart: node 2 is within it, node 3 is not
   auto r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 2u);
   EXPECT_EQ(r.follow_end, 3u);
-  dc.zone_floor_clearance_m = 1.3;
+  paths[0].drivable_m = 3.25 - 1.3;
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 1u);
-  dc.zone_floor_clearance_m = 0.0;  // off
+  paths[0].drivable_m = std::numeric_limits<double>::infinity();  // the floor does not end
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
   // The floor ends beyond the barrier's node by more than the clearance: no effect.
-  dc.zone_floor_clearance_m = 0.8;
-  paths[0].floor_end_m = 4.9;
+  paths[0].drivable_m = 4.9 - 0.8;
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
   // No floor before the clearance at all: the robot's own place.
-  paths[0].floor_end_m = 0.5;
+  paths[0].drivable_m = 0.5 - 0.8;
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 0u);
   // An approach to an unobserved barrier stops short of the floor's end as well.
   paths[0].terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
-  paths[0].floor_end_m = 3.5;
+  paths[0].drivable_m = 3.5 - 0.8;
   r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
   EXPECT_TRUE(r.approach);
   EXPECT_EQ(r.follow_end, 3u);  // up to node 2, 1.5 m before the floor's end
-  dc.zone_floor_clearance_m = -0.1;
-  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
-  dc.zone_floor_clearance_m = 0.8;
-  dc.zone_floor_max_gap_m = std::nan("");
-  EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
+}
+
+// The observed-floor rule on a confident path: it is driven only to its drivable length; once
+// that is nearer than approach_min_m the robot cannot look closer, and the floor's end (on
+// unobserved floor, with frontiers beyond) is a barrier to deploy at.
+TEST_F(DetectorTest, AConfidentPathIsDrivenOnlyOverObservedFloor) {
+  DeploymentDetectorConfig dc;
+  dc.phi_deploy = 0.8;
+  dc.zone_setback_m = 0.0;
+  std::vector<EvaluatedPath> paths = {
+      makePath(0, {0.99, 0.99, 0.99, 0.99, 0.99, 0.99}, 1.3, eval_)};
+  ASSERT_FALSE(paths[0].confidence.penalized);
+  // The floor ends 3.6 m along (unobserved), its last footprint over it from node 3 on.
+  paths[0].floor_end.at_m = 3.6;
+  paths[0].floor_end.kind = FloorEnd::Kind::kUnobserved;
+  paths[0].drivable_m = 3.6 - 0.8;
+  paths[0].floor_barrier = 3;
+  auto r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
+  EXPECT_FALSE(r.approach);
+  EXPECT_EQ(r.follow_end, 3u);  // nodes 0-2: node 2 is 2 m along, within 2.8 m
+  // The robot stands 0.9 m from the floor's end: no nearer look, a barrier with frontiers beyond.
+  paths[0].floor_end.at_m = 0.9;
+  paths[0].drivable_m = 0.1;
+  paths[0].floor_barrier = 0 + 1;
+  r = DeploymentDetector(dc).decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
+  EXPECT_EQ(r.barrier_index, 0u);
+  EXPECT_EQ(r.follow_end, 1u);
+  EXPECT_NE(r.reason.find("floor ends"), std::string::npos) << r.reason;
+  // Nothing worth a deployment beyond: no path at all.
+  dc.phi_deploy = 1.5;
+  EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).decision, Decision::kNoPath);
 }
 
 TEST_F(DetectorTest, DeploysAtTheLastConfidentNodeBeforeTheBarrier) {

@@ -10,6 +10,7 @@
 #include "marsupial_explorer/planning/hierarchical_planner.h"
 
 #include <gtest/gtest.h>
+#include <iostream>
 
 #include <cmath>
 #include <limits>
@@ -159,7 +160,11 @@ TEST(HierarchicalPlanner, EdgesKeepTheFloorClearanceFromARockTheCapsulePasses) {
   for (int iy = 0; iy < grid.geometry.size_y; ++iy) {
     for (int ix = 0; ix < grid.geometry.size_x; ++ix) {
       const Vec2d c = grid.geometry.cellCenter(ix, iy);
-      if (!w.inCorridor(c.x(), c.y())) continue;
+      if (!w.inCorridor(c.x(), c.y())) {  // the walls, as the LiDAR maps them: high cells
+        grid.elevation[grid.index(ix, iy)] = 1.0f;
+        grid.traversability[grid.index(ix, iy)] = 0.0f;
+        continue;
+      }
       const bool on_rock = std::abs(c.x() - 3.0) < 0.2 && std::abs(c.y()) < 0.2;
       if (on_rock) rock.push_back(c);
       grid.elevation[grid.index(ix, iy)] = on_rock ? 0.3f : 0.0f;
@@ -231,16 +236,18 @@ TEST(GridTerrainMap, TheFloorAlongAPathEndsPastAPitsRimByTheGapFill) {
   const GridTerrainMap map(g, 0.2);
   Path3d path;
   for (double y = 5.0; y <= 13.0 + 1e-9; y += 0.5) path.push_back(Vec3d(12.0, y, 0.5));
-  const double end = floorEndAlong(path, map, FloorEndConfig{});
+  FloorRuleConfig rule;
+  rule.max_gap_m = 1.5;  // the pit is wider than the ring gaps bridged
+  const double end = floorEndAlong(path, map, rule).at_m;
   EXPECT_GT(end, 8.75 + 0.15 - 5.0);  // the path starts at y = 5; samples every 0.05 m
-  EXPECT_LE(end, 8.75 + 0.2 + FloorEndConfig{}.step_m - 5.0 + 1e-9);
+  EXPECT_LE(end, 8.75 + 0.2 + rule.step_m - 5.0 + 1e-9);
   // Without the pit, the ring gaps do not end it.
   for (int iy = 0; iy < g.geometry.size_y; ++iy) {
     for (int ix = 0; ix < g.geometry.size_x; ++ix) {
       if (iy % 10 >= 3) g.elevation[g.index(ix, iy)] = 0.0f;
     }
   }
-  EXPECT_EQ(floorEndAlong(path, GridTerrainMap(g, 0.2), FloorEndConfig{}),
+  EXPECT_EQ(floorEndAlong(path, GridTerrainMap(g, 0.2), rule).at_m,
             std::numeric_limits<double>::infinity());
 }
 

@@ -71,6 +71,29 @@ TEST(PlannerOnSimMaps, MixedTerrainPrefersTheDryRoute) {
   }
 }
 
+// A negative obstacle (issue 19): the floor ends at a 3.5 m ledge. From 3 m before it the robot
+// may drive nearer, never over it; from 1 m before it, it deploys at the ledge.
+TEST(PlannerOnSimMaps, DropCavernIsNeverDrivenOverAndDeploysAtTheLedge) {
+  const SimMaps far(dropCavernScenario(17.0));
+  const SimMaps near(dropCavernScenario(19.0));
+  int deployed = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    std::string why;
+    const PlanResult rf = planOnSimMaps(far, shippedPlannerConfig(seed));
+    const bool safe = followedPathSafe(rf, far.world, &why);
+    std::cout << "drop_cavern x=17 seed " << seed << (safe ? " safe: " : " UNSAFE (" + why + "): ")
+              << describePlan(rf) << "\n";
+    EXPECT_TRUE(safe) << "seed " << seed << ": " << why;
+    const PlanResult rn = planOnSimMaps(near, shippedPlannerConfig(seed));
+    const bool ok = dropCavernDeploys(rn, &why);
+    deployed += ok;
+    std::cout << "drop_cavern x=19 seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
+              << describePlan(rn) << "\n";
+    EXPECT_TRUE(followedPathSafe(rn, near.world, &why)) << "seed " << seed << ": " << why;
+  }
+  EXPECT_GE(deployed, 9) << "seeds with a deployment zone at the ledge";
+}
+
 TEST(PlannerOnSimMaps, DISABLED_SensitivitySweep) {
   const SimWorlds worlds;
   using Edit = std::function<void(HierarchicalPlannerConfig*, double)>;

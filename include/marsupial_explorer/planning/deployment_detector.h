@@ -7,6 +7,7 @@
 #include "marsupial_explorer/common/types.h"
 #include "marsupial_explorer/planning/confidence.h"
 #include "marsupial_explorer/planning/dtw.h"
+#include "marsupial_explorer/planning/floor_along_path.h"
 #include "marsupial_explorer/planning/goal_commitment.h"
 
 #include <limits>
@@ -26,9 +27,17 @@ struct EvaluatedPath {
   //! (e.g. an unobserved pit floor, or beyond the elevation map), and C comes from the unknown
   //! values. Empty: all mapped (aerial, tests).
   std::vector<double> terrain_unknown_fraction;
-  //! path length from the root at which the floor under the path ends (floorEndAlong: an unseen
-  //! pit beyond a rim, a drop); +infinity: it does not, or it is not known (aerial, tests)
-  double floor_end_m = std::numeric_limits<double>::infinity();
+  //! where the floor under the path ends (floorEndAlong, the observed-floor rule: a drop, a rise,
+  //! unobserved floor); at_m +infinity: it does not, or it is not known (aerial, tests)
+  FloorEnd floor_end;
+  //! the robot may be sent along the path up to this path length from the root [m]
+  //! (drivableLength: the floor's end less the rule's clearance); +infinity: all of it
+  double drivable_m = std::numeric_limits<double>::infinity();
+  //! the first node whose footprint reaches the floor's end, or kNoNode: an observed end (drop,
+  //! rise) makes it a critical node (T^g 0, as stairs); an unobserved one is a barrier only where
+  //! the robot cannot get nearer to look (DeploymentDetector)
+  std::size_t floor_barrier = kNoNode;
+  static constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)
 };
@@ -64,14 +73,6 @@ struct DeploymentDetectorConfig {
   //! half over the unseen floor below a pit's rim reads as drivable from its rim half, and its
   //! height is filled in from the rim, so the robot would be sent over the edge
   double zone_max_unknown = 1.0;
-  //! the zone (and an approach's end) keeps at least this much path before the end of the floor
-  //! under the path (EvaluatedPath::floor_end_m) [m], >= 0 (0: off): the Husky's half length
-  //! (0.5 m), the gap fill that extends a rim's floor over the unseen cells beyond it (0.2 m) and
-  //! a margin
-  double zone_floor_clearance_m = 0.8;
-  //! the longest unknown stretch of floor along a path that is bridged as a gap between LiDAR
-  //! rings when floor at its height follows [m], >= 0 (FloorEndConfig::max_gap_m)
-  double zone_floor_max_gap_m = 1.5;
   void validate() const;
 };
 
@@ -84,6 +85,7 @@ struct DecisionResult {
   std::size_t barrier_index = 0;  //!< kDeploy: index of the deployment-zone node in that path
   //! the path's nodes [0, follow_end) are to be driven: the whole path, or up to the zone (kDeploy)
   //! or to the last mapped node before an unobserved barrier (an approach)
+  //! (never past the path's drivable length, EvaluatedPath::drivable_m)
   std::size_t follow_end = 0;
   bool approach = false;  //!< kExplore along a penalized path towards its unobserved barrier
   std::vector<NodeId> frontiers_beyond;  //!< kDeploy: frontier nodes past the barrier
@@ -117,9 +119,9 @@ class DeploymentDetector {
   /// barrier; false if it is neither
   bool confidentCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
   bool approachCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
-  /// p's first critical node is unobserved and the robot can get nearer (its zone, the last
+  /// p's barrier node (`barrier`) is unobserved and the robot can get nearer (its zone, the last
   /// mapped node before it, is at least approach_min_m along p): approach it, do not deploy
-  bool mustApproach(const EvaluatedPath& p, std::size_t zone) const;
+  bool mustApproach(const EvaluatedPath& p, std::size_t barrier, std::size_t zone) const;
   /// the best of the confident paths and the approach being followed; else the best approach
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;

@@ -25,8 +25,9 @@ class GainEvaluator {
  public:
   explicit GainEvaluator(const GainEvaluatorConfig& config);
 
-  /// Φ of a sensor at node position `p` (+ sensor height) looking along `yaw`.
-  double gain(const Vec3d& p, double yaw, const VolumetricMap& map);
+  /// Φ of a sensor at node position `p` (+ sensor height) looking along `yaw`, pitched down by
+  /// `pitch_down` [rad] (pitched views are not cached).
+  double gain(const Vec3d& p, double yaw, const VolumetricMap& map, double pitch_down = 0.0);
   bool isFrontier(double gain) const { return me::isFrontier(gain, config_.gain); }
 
   std::uint64_t cacheHits() const { return hits_; }

@@ -25,6 +25,7 @@ class GridTerrainMap : public TerrainMap {
   /// The cell's elevation (or its gap fill); nullopt outside the grid or where unknown. A 2.5D
   /// grid has one level, so `z_hint` is not used.
   std::optional<double> groundHeight(double x, double y, double z_hint) const override;
+  bool covers(double x, double y) const override { return cellOf(x, y).has_value(); }
   FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
                                     double width_m) const override;
   /// The known cells whose centres lie within the radius of the segment's projection: a cell

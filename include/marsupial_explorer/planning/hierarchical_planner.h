@@ -28,10 +28,20 @@ struct HierarchicalPlannerConfig {
   ConfidenceConfig confidence;
   DeploymentDetectorConfig deployment;
   GlobalGraphConfig global_graph;
-  double footprint_length_m = 0.99;  //!< l of the bounding box B_G (Husky) [m]
-  double footprint_width_m = 0.67;   //!< w of B_G [m]
-  double shortcut_radius_m = 3.0;    //!< G_PW: refined edges between path nodes this close [m]
-  int max_frontier_paths = 200;      //!< at most this many (highest-gain) frontiers get paths
+  //! ground: the observed-floor rule (floor_along_path.h) every path the robot is sent along obeys
+  FloorRuleConfig floor_rule;
+  //! ground: a node at a floor's edge (observed floor under it, none beyond_floor_ahead_m ahead
+  //! along its heading, or floor lower by more than the step limit) also gets the view of the
+  //! aerial robot hovering that far out past it, looking down by beyond_floor_pitch_rad, as its
+  //! Φ when that is higher: past a ledge or into a pit the space worth exploring lies below the
+  //! floor, in the shadow the edge casts for the ground robot's LiDAR, where a level frustum from
+  //! the edge does not look (docs/graph_planner_node.md, "The observed-floor rule")
+  double beyond_floor_ahead_m = 1.0;       //!< [m], >= 0
+  double beyond_floor_pitch_rad = 0.7854;  //!< [rad], in [0, pi/2]
+  double footprint_length_m = 0.99;        //!< l of the bounding box B_G (Husky) [m]
+  double footprint_width_m = 0.67;         //!< w of B_G [m]
+  double shortcut_radius_m = 3.0;  //!< G_PW: refined edges between path nodes this close [m]
+  int max_frontier_paths = 200;    //!< at most this many (highest-gain) frontiers get paths
   //! candidate paths get intermediate nodes so consecutive footprints are at most this far apart
   //! [m] (default: half the footprint length, so the footprints overlap)
   double eval_spacing_m = 0.5;
@@ -93,7 +103,8 @@ class HierarchicalPlanner {
   IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
                              const TerrainMap* terrain, const VolumetricMap& volume,
                              std::vector<std::size_t>* pw_frontiers);
-  void updateGlobalGraph(const PlanarPose& robot, const VolumetricMap& volume, PlanResult* r);
+  void updateGlobalGraph(const PlanarPose& robot, const TerrainMap* terrain,
+                         const VolumetricMap& volume, PlanResult* r);
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
   /// The G_PW path `path` (root first) as a candidate path in `candidate` (shared G_PW nodes
@@ -104,8 +115,8 @@ class HierarchicalPlanner {
     std::unordered_set<std::uint64_t>* edges;
   };
   EvaluatedPath buildCandidate(const std::vector<std::size_t>& path, const IndexedGraph& pathways,
-                               double length_m, const TerrainMap* terrain,
-                               const VolumetricMap& volume, const CandidateBuild& out);
+                               const TerrainMap* terrain, const VolumetricMap& volume,
+                               const CandidateBuild& out);
 
   /// T^g_avg and T^s_avg of one footprint pose. The maps do not change during a cycle, and paths
   /// to different frontiers share nodes and headings, so plan() memoises them per exact pose
@@ -124,6 +135,10 @@ class HierarchicalPlanner {
   struct PoseKeyHash {
     std::size_t operator()(const PoseKey& k) const;
   };
+  /// Φ of the view down past a floor's edge at `node` (see beyond_floor_ahead_m), or -infinity
+  /// where the node is at no edge.
+  double edgeViewGain(const GraphNode& node, const TerrainMap& terrain,
+                      const VolumetricMap& volume);
   FootprintTrav footprintTrav(const PlanarPose& pose, const TerrainMap& terrain,
                               const VolumetricMap& volume);
 

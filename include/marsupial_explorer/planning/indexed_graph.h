@@ -22,7 +22,10 @@ struct IndexedGraph {
   }
   /// Adds an edge weighted by the Euclidean distance between the two nodes.
   void addEdge(std::size_t a, std::size_t b);
-  /// The graph as a message-ready NavigationGraph (edges keep node ids and lengths).
+  /// Adds an edge of the given search weight (its length times a cost factor), >= its length.
+  void addEdge(std::size_t a, std::size_t b, double weight) { graph.addEdge(a, b, weight); }
+  /// The graph as a message-ready NavigationGraph (edges keep node ids and their Euclidean
+  /// lengths, not search weights).
   NavigationGraph toNavigationGraph(GraphLevel level, const Header& header) const;
 };
 

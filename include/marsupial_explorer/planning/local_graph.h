@@ -30,7 +30,14 @@ struct LocalGraphConfig {
   //! wall. radius_m 0 = off. Default radius: the simulated Husky's 0.385 m disc and the diagonal
   //! cell (0.14 m) of the ring it keeps clear of a wall or a step.
   FloorClearance floor;
-  std::uint32_t seed = 1;  //!< sampling seed (deterministic graphs)
+  //! ground: an edge whose floor (the terrain map along it) steps by more than floor_step_m
+  //! between neighbouring samples (a rock under the body, a ledge, a platform's side) is kept
+  //! (it may be a barrier's path, as stairs are), but weighs step_edge_cost times its length in
+  //! the searches, so paths go around such steps where they can. floor_step_m is the
+  //! observed-floor rule's step limit (HierarchicalPlannerConfig sets it from floor_rule).
+  double floor_step_m = 0.25;
+  double step_edge_cost = 10.0;  //!< >= 1 (1: steps cost nothing extra)
+  std::uint32_t seed = 1;        //!< sampling seed (deterministic graphs)
   //! samples snap to a world-fixed lattice of this spacing, so nodes recur across cycles and
   //! the gain cache reuses their Φ while their frustum is unchanged [m]; 0 = no lattice.
   //! Keep it above min_node_spacing_m.
@@ -59,6 +66,10 @@ class LocalGraphBuilder {
   /// stands in does not hold it.
   bool rootEdgeAllowed(const Vec3d& root, const Vec3d& b, const TerrainMap* terrain,
                        const VolumetricMap& volume) const;
+  /// The search weight of an allowed edge a–b (node positions): its length, times
+  /// step_edge_cost where its floor steps by more than floor_step_m (ground mode with a terrain
+  /// map; otherwise the length).
+  double edgeWeight(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain) const;
   /// Places no node is sampled in and no edge crosses (keep_out.h); replaces the previous set.
   void setKeepOuts(std::vector<KeepOut> zones) { keep_outs_ = std::move(zones); }
   const std::vector<KeepOut>& keepOuts() const { return keep_outs_; }

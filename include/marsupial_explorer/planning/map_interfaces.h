@@ -34,6 +34,9 @@ class TerrainMap {
   /// Height [m] of the terrain surface at (x, y) nearest below-or-at `z_hint` + a step (multi-level
   /// aware); nullopt where unknown.
   virtual std::optional<double> groundHeight(double x, double y, double z_hint) const = 0;
+  /// Whether (x, y) lies within the map's extent, observed or not (a robot-centric map covers a
+  /// window around the robot; outside it nothing is known). Default: everywhere.
+  virtual bool covers(double /*x*/, double /*y*/) const { return true; }
   /// T^g statistics of the cells under the footprint rectangle (paper §III-A).
   virtual FootprintStats geometricFootprint(const PlanarPose& pose, double length_m,
                                             double width_m) const = 0;
