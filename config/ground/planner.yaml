@@ -31,6 +31,7 @@ local_graph:
   floor_radius_m: 0.55         # footprint swept at the floor: mission_sim's 0.385 m disc + the diagonal cell (0.14 m) it keeps from a wall or step
   floor_max_rise_m: 0.25       # terrain this far above the floor under the edge is in the way (a rock, a wall's foot)
   floor_min_trav: 0.5          # beside a part of the edge on T^g below this (stairs), the confidence decides
+  step_edge_cost: 10.0         # an edge whose floor steps by more than floor_rule/max_step_m weighs 10x: paths go round rocks
 gain:
   range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
   phi_min: 0.35                # frontier: about a third of the frustum unknown (planner_tuning.md)

@@ -86,10 +86,14 @@ bool MissionMetrics::statusSaysStuck(const std::string& text) {
   return false;
 }
 
-void MissionMetrics::addSimStatus(double t_s, const std::string& text, int stuck) {
+void MissionMetrics::addSimStatus(double t_s, const std::string& text, int stuck, bool fall) {
   observeTime(t_s);
   if (status_.empty() || status_.back().source != "sim" || status_.back().text != text) {
     status_.push_back({t_s, "sim", text});
+  }
+  if (fall) {
+    if (falls_.empty() || falls_.back().text != text) falls_.push_back({t_s, "sim", text});
+    return;  // a fall is its own event, not a stuck one
   }
   const bool is_stuck = stuck < 0 ? statusSaysStuck(text) : stuck > 0;
   if (is_stuck && (stuck_.empty() || stuck_.back().text != text)) {
@@ -222,6 +226,7 @@ MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
 
   s.ground_stuck = !stuck_.empty();
   s.stuck_events = stuck_;
+  s.fall_events = falls_;
   s.ground_distance_m = pathLength(cov.trajectory(EvalRobot::kGround));
   s.aerial_distance_m = pathLength(cov.trajectory(EvalRobot::kAerial));
   s.node_cpu = cpu_;
@@ -274,6 +279,15 @@ JsonValue metricsToJson(const MissionSummary& s) {
     events.push(std::move(ev));
   }
   j.set("ground.stuck_events", std::move(events));
+  j.set("ground.falls", static_cast<double>(s.fall_events.size()));
+  JsonValue falls = JsonValue::array();
+  for (const auto& e : s.fall_events) {
+    JsonValue ev = JsonValue::object();
+    ev.set("time_s", e.t_s - s.start_s);
+    ev.set("status", e.text);
+    falls.push(std::move(ev));
+  }
+  j.set("ground.fall_events", std::move(falls));
   j.set("ground.distance_m", s.ground_distance_m);
   j.set("aerial.distance_m", s.aerial_distance_m);
 

@@ -255,9 +255,20 @@ std::string ReportWriter::markdown(const MissionSummary& s, const MissionMetrics
       << " of " << fmt(s.deployment_region_m3, 1) << " m³ |\n";
   }
   o << "| ground robot stuck | " << (s.ground_stuck ? "**yes**" : "no") << " |\n"
+    << "| ground robot falls (drove over a drop) | "
+    << (s.fall_events.empty() ? std::string("0")
+                              : "**" + std::to_string(s.fall_events.size()) + "**")
+    << " |\n"
     << "| distance driven / flown | " << fmt(s.ground_distance_m, 1) << " m / "
     << fmt(s.aerial_distance_m, 1) << " m |\n\n"
     << "![coverage over time](coverage.png)\n\n![top-down map](map.png)\n\n";
+  if (!s.fall_events.empty()) {
+    o << "## Ground robot falls\n\n";
+    for (const auto& e : s.fall_events) {
+      o << "- " << fmt(e.t_s - s.start_s, 1) << " s: " << e.text << "\n";
+    }
+    o << "\n";
+  }
   if (!s.stuck_events.empty()) {
     o << "## Ground robot stuck\n\n";
     for (const auto& e : s.stuck_events) {

@@ -32,6 +32,7 @@ void GroundDriverConfig::validate() const {
   check(turn_in_place_rad, LE, M_PI, "turn_in_place_rad");
   check(heading_gain, GT, 0.0, "heading_gain");
   check(max_substep_m, GT, 0.0, "max_substep_m");
+  check(fall_drop_m, GT, 0.0, "fall_drop_m");
 }
 
 const char* driveStateName(DriveState s) {
@@ -117,19 +118,30 @@ void GroundDriver::step(double dt) {
     yaw_ = wrapAngle(yaw_ + w_ * h);
     if (v_ == 0.0) continue;
     std::string why;
-    if (!check_->allowed(next.x(), next.y(), z_, stuck_ ? nullptr : &why)) {
+    const bool stopped = stuck_ || fallen_;
+    if (!check_->allowed(next.x(), next.y(), z_, stopped ? nullptr : &why)) {
       ++refused_steps_;
-      if (!stuck_) {
-        stuck_ = true;
+      if (!stopped) {
         stuck_xy_ = xy_;
-        ++stuck_events_;
-        char buf[96];
-        std::snprintf(buf, sizeof(buf),
-                      "cannot drive from (%.2f, %.2f, %.2f) to (%.2f, %.2f): ", xy_.x(), xy_.y(),
-                      z_, next.x(), next.y());
-        stuck_reason_ = buf + why;
+        char buf[128];
+        const double drop = check_->dropUnder(next.x(), next.y(), z_, config_.fall_drop_m);
+        if (drop > 0.0) {  // over an edge: on a real robot this is a fall
+          fallen_ = true;
+          ++fall_events_;
+          std::snprintf(buf, sizeof(buf),
+                        "drove from (%.2f, %.2f, %.2f) over a drop of %.2f m at (%.2f, %.2f): ",
+                        xy_.x(), xy_.y(), z_, drop, next.x(), next.y());
+          fall_reason_ = buf + why;
+        } else {
+          stuck_ = true;
+          ++stuck_events_;
+          std::snprintf(buf, sizeof(buf),
+                        "cannot drive from (%.2f, %.2f, %.2f) to (%.2f, %.2f): ", xy_.x(), xy_.y(),
+                        z_, next.x(), next.y());
+          stuck_reason_ = buf + why;
+        }
       }
-      v_ = 0.0;  // the terrain stops the robot
+      v_ = 0.0;  // the terrain stops the robot (the simulator holds it at the edge)
       break;
     }
     const auto z = check_->groundTruth().groundHeight(next.x(), next.y(), z_);
@@ -137,7 +149,9 @@ void GroundDriver::step(double dt) {
     xy_ = next;
     if (z) z_ = *z;
     // One stuck event lasts until the robot got clear of the place it was stopped at.
-    if (stuck_ && (xy_ - stuck_xy_).norm() > kUnstuckDistanceM) stuck_ = false;
+    if ((stuck_ || fallen_) && (xy_ - stuck_xy_).norm() > kUnstuckDistanceM) {
+      stuck_ = fallen_ = false;
+    }
   }
   updatePose();
 }

@@ -50,6 +50,31 @@ bool TraversalCheck::allowed(double x, double y, double z_ref, std::string* why)
   return ok;
 }
 
+double TraversalCheck::dropUnder(double x, double y, double z_ref, double min_drop_m) const {
+  const Reachability::Config& c = config_;
+  const GridGeometry& g = reach_.grid;
+  const double tol = c.max_step_m + c.footprint_radius_m * std::tan(c.max_slope_rad);
+  // The disc and the ring of cells around it whose steps the reachability checks: the Husky is
+  // longer (0.99 m) than its disc is wide, so where that ring drops off its front is over it.
+  const double radius = c.footprint_radius_m + g.resolution_m * std::sqrt(2.0);
+  const int rc = static_cast<int>(std::ceil(radius / g.resolution_m));
+  double deepest = 0.0;
+  for (int j = -rc; j <= rc; ++j) {
+    for (int i = -rc; i <= rc; ++i) {
+      if (std::hypot(i, j) * g.resolution_m > radius) continue;
+      const double px = x + i * g.resolution_m, py = y + j * g.resolution_m;
+      const std::vector<GroundLevel> levels = world_->groundLevels(px, py);
+      if (nearest(levels, z_ref, tol)) continue;  // floor at the robot's level
+      double below = -1.0;                        // the highest floor under z_ref
+      for (const GroundLevel& l : levels) {
+        if (l.z_m < z_ref && (below < 0.0 || z_ref - l.z_m < below)) below = z_ref - l.z_m;
+      }
+      if (below > min_drop_m) deepest = std::max(deepest, below);
+    }
+  }
+  return deepest;
+}
+
 std::string TraversalCheck::explain(double x, double y, double z_ref) const {
   const Reachability::Config& c = config_;
   const GridGeometry& g = reach_.grid;

@@ -201,7 +201,8 @@ void MissionEvaluation::onDiagnostics(const diagnostic_msgs::DiagnosticArray& a)
   for (const auto& s : a.status) {
     if (s.name == "mission_sim: ground") {
       const std::string stuck = valueOf(s, "stuck");
-      metrics_->addSimStatus(t, "ground: " + s.message, stuck.empty() ? -1 : stuck == "true");
+      metrics_->addSimStatus(t, "ground: " + s.message, stuck.empty() ? -1 : stuck == "true",
+                             valueOf(s, "fall") == "true");
     } else if (s.name == "mission_sim: aerial") {
       if (valueOf(s, "flying") == "true") aerial_flying_ = true;
       metrics_->addSimStatus(t, "aerial: " + s.message, 0);
@@ -558,7 +559,7 @@ bool MissionEvaluatorNode::writeReport(std::string* message) {
     << (s.deployed ? std::to_string(s.distance_to_barrier_m) + " m from the barrier" : "none")
     << ", coverage ground " << s.ground_m3 << " m^3, aerial " << s.aerial_m3
     << " m^3, beyond the barrier " << 100.0 * s.beyond_barrier_fraction << " %, stuck "
-    << (s.ground_stuck ? "yes" : "no");
+    << (s.ground_stuck ? "yes" : "no") << ", falls " << s.fall_events.size();
   *message = o.str();
   std_msgs::String msg;
   msg.data = metricsToJson(s).dump();

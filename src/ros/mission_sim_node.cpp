@@ -228,15 +228,21 @@ void MissionSimNode::stepOnce() {
     publishAerialLidar(stamp, a_lidar_index_++);
     next_a_lidar_ = t_ns_ + periodNs(a_rate);
   }
-  const bool changed = ground_->stuck() != last_stuck_ || aerial_->state() != last_aerial_state_;
+  const bool changed = ground_->stuck() != last_stuck_ || ground_->fallen() != last_fallen_ ||
+                       aerial_->state() != last_aerial_state_;
   if (ground_->stuck() && !last_stuck_) {
     ROS_WARN("mission sim: the Husky is stuck: %s", ground_->stuckReason().c_str());
+  }
+  if (ground_->fallen() && !last_fallen_) {
+    ROS_ERROR("mission sim: FALL: the Husky %s (a real robot would have gone over the edge; held)",
+              ground_->fallReason().c_str());
   }
   if (aerial_->state() != last_aerial_state_) {
     ROS_INFO("mission sim: drone %s (%s)", aerialStateName(aerial_->state()),
              aerial_->message().c_str());
   }
   last_stuck_ = ground_->stuck();
+  last_fallen_ = ground_->fallen();
   last_aerial_state_ = aerial_->state();
   if (t_ns_ >= next_status_ || changed) {
     // Real-time factor over windows of at least 5 s of wall time.
@@ -326,14 +332,18 @@ void MissionSimNode::publishStatus(const ros::Time& stamp) {
   DiagnosticStatus g;
   g.name = "mission_sim: ground";
   g.hardware_id = kSimBaseFrame;
-  g.level = ground_->stuck() ? DiagnosticStatus::ERROR : DiagnosticStatus::OK;
-  g.message = ground_->stuck() ? "stuck: " + ground_->stuckReason()
-                               : std::string(driveStateName(ground_->state()));
+  g.level = ground_->stuck() || ground_->fallen() ? DiagnosticStatus::ERROR : DiagnosticStatus::OK;
+  g.message = ground_->fallen()  ? "fall: " + ground_->fallReason()
+              : ground_->stuck() ? "stuck: " + ground_->stuckReason()
+                                 : std::string(driveStateName(ground_->state()));
   const Vec3d pg = ground_->pose().translation();
   addValue(&g, "state", driveStateName(ground_->state()));
   addValue(&g, "stuck", ground_->stuck() ? "true" : "false");
   addValue(&g, "stuck_reason", ground_->stuckReason());
   addValue(&g, "stuck_events", std::to_string(ground_->stuckEvents()));
+  addValue(&g, "fall", ground_->fallen() ? "true" : "false");
+  addValue(&g, "fall_reason", ground_->fallReason());
+  addValue(&g, "fall_events", std::to_string(ground_->fallEvents()));
   addValue(&g, "refused_steps", std::to_string(ground_->refusedSteps()));
   addValue(&g, "x", pg.x());
   addValue(&g, "y", pg.y());

@@ -34,6 +34,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("local_graph/floor_radius_m", &l.floor.radius_m)
       .optional("local_graph/floor_max_rise_m", &l.floor.max_rise_m)
       .optional("local_graph/floor_min_trav", &l.floor.min_trav)
+      .optional("local_graph/step_edge_cost", &l.step_edge_cost)
       .optional("local_graph/seed", &seed);
   check(seed, GE, 0, "local_graph/seed");
   l.seed = static_cast<std::uint32_t>(seed);
@@ -79,13 +80,13 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/zone_setback_m", &d.zone_setback_m)
       .optional("deployment/zone_max_unknown", &d.zone_max_unknown);
 
-  FloorRuleConfig& f = c.floor_rule;
-  p->optional("floor_rule/step_m", &f.step_m)
-      .optional("floor_rule/max_gap_m", &f.max_gap_m)
-      .optional("floor_rule/max_step_m", &f.max_step_m)
-      .optional("floor_rule/track_offset_m", &f.track_offset_m)
-      .optional("floor_rule/reach_ahead_m", &f.reach_ahead_m)
-      .optional("floor_rule/clearance_m", &f.clearance_m);
+  FloorRuleConfig& fr = c.floor_rule;
+  p->optional("floor_rule/step_m", &fr.step_m)
+      .optional("floor_rule/max_gap_m", &fr.max_gap_m)
+      .optional("floor_rule/max_step_m", &fr.max_step_m)
+      .optional("floor_rule/track_offset_m", &fr.track_offset_m)
+      .optional("floor_rule/reach_ahead_m", &fr.reach_ahead_m)
+      .optional("floor_rule/clearance_m", &fr.clearance_m);
 
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)

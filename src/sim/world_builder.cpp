@@ -1,5 +1,6 @@
 #include "marsupial_explorer/sim/world_builder.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace me {
@@ -25,35 +26,50 @@ Mat3d segmentRotation(const Vec3d& a, const Vec3d& b, double* length) {
 
 }  // namespace
 
-void WorldBuilder::addTunnel(const TunnelSpec& t) {
-  const double hw = 0.5 * t.width_m, hh = 0.5 * t.height_m;
-  for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
-    const Vec3d& a = t.points[i];
-    const Vec3d& b = t.points[i + 1];
-    double length = 0.0;
-    const Mat3d R = segmentRotation(a, b, &length);
-    if (length < 1e-6) continue;
-    Primitive p;
-    p.kind = Primitive::Kind::kBox;
-    p.R_W_P = R;
-    p.half_m = Vec3d(0.5 * length, hw, hh);
-    p.center = 0.5 * (a + b) + R * Vec3d(0.0, 0.0, hh);
-    world_->addCarve(p, t.floor, t.walls);
-    if (t.wall_roughness_m > 0.0) addWallBlocks(t, a, b);
-  }
-  // Joint cylinders: at a change of pitch, a flat disc at the vertex height would sink below the
-  // rising floor and leave a step, so the disc is lifted to the highest adjacent floor.
-  for (std::size_t i = 0; i < t.points.size(); ++i) {
-    double max_grade = 0.0;
-    for (std::size_t j : {i - 1, i + 1}) {
-      if (j >= t.points.size()) continue;  // i - 1 wraps for i = 0
-      const Vec3d d = t.points[j] - t.points[i];
+namespace {
+/// The steepest grade (rise over run) of the segments of `tunnels` with an end at `v`.
+double steepestGradeAt(const std::vector<TunnelSpec>& tunnels, const Vec3d& v) {
+  constexpr double kSamePoint = 1e-3;  // [m]
+  double max_grade = 0.0;
+  for (const TunnelSpec& t : tunnels) {
+    for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+      const Vec3d& a = t.points[i];
+      const Vec3d& b = t.points[i + 1];
+      if ((a - v).norm() > kSamePoint && (b - v).norm() > kSamePoint) continue;
+      const Vec3d d = b - a;
       const double horizontal = std::hypot(d.x(), d.y());
       if (horizontal > 1e-9) max_grade = std::max(max_grade, std::abs(d.z()) / horizontal);
     }
-    const double lift = hw * max_grade;
-    world_->addCarve(Primitive::cylinder(t.points[i] + Vec3d(0.0, 0.0, lift + hh), hw, hh), t.floor,
-                     t.walls);
+  }
+  return max_grade;
+}
+}  // namespace
+
+void WorldBuilder::addTunnels(const std::vector<TunnelSpec>& tunnels) {
+  for (const TunnelSpec& t : tunnels) {
+    const double hw = 0.5 * t.width_m, hh = 0.5 * t.height_m;
+    for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+      const Vec3d& a = t.points[i];
+      const Vec3d& b = t.points[i + 1];
+      double length = 0.0;
+      const Mat3d R = segmentRotation(a, b, &length);
+      if (length < 1e-6) continue;
+      Primitive p;
+      p.kind = Primitive::Kind::kBox;
+      p.R_W_P = R;
+      p.half_m = Vec3d(0.5 * length, hw, hh);
+      p.center = 0.5 * (a + b) + R * Vec3d(0.0, 0.0, hh);
+      world_->addCarve(p, t.floor, t.walls);
+      if (t.wall_roughness_m > 0.0) addWallBlocks(t, a, b);
+    }
+    // Joint cylinders: at a change of pitch, a flat disc at the vertex height would sink below
+    // the rising floor and leave a step, so the disc is lifted to the highest floor of any
+    // segment at the vertex (of this tunnel or another one that meets it there).
+    for (const Vec3d& v : t.points) {
+      const double lift = hw * steepestGradeAt(tunnels, v);
+      world_->addCarve(Primitive::cylinder(v + Vec3d(0.0, 0.0, lift + hh), hw, hh), t.floor,
+                       t.walls);
+    }
   }
 }
 

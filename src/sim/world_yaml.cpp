@@ -136,6 +136,7 @@ class MapReader {
 constexpr double kDeg = M_PI / 180.0;
 
 void readTunnels(MapReader& top, WorldBuilder& b) {
+  std::vector<TunnelSpec> tunnels;
   for (const auto& [node, path] : top.seq("tunnels")) {
     MapReader r(node, path, top.file());
     TunnelSpec t;
@@ -150,8 +151,9 @@ void readTunnels(MapReader& top, WorldBuilder& b) {
     }
     t.floor = r.material("floor_material", Material::kDirt);
     t.walls = r.material("wall_material", Material::kRock);
-    b.addTunnel(t);
+    tunnels.push_back(std::move(t));
   }
+  b.addTunnels(tunnels);
 }
 
 void readVolumes(MapReader& top, WorldBuilder& b) {

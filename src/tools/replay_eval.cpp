@@ -241,7 +241,8 @@ int main(int argc, char** argv) {
                                    fmt(s.distance_to_barrier_m) + " m from the barrier"
                              : std::string("none"))
               << "; handoff payload/map " << fmt(100.0 * s.payload_to_map_ratio, 3)
-              << " %; ground stuck " << (s.ground_stuck ? "yes" : "no") << "\n";
+              << " %; ground stuck " << (s.ground_stuck ? "yes" : "no") << ", falls "
+              << s.fall_events.size() << "\n";
     return 0;
   } catch (const Usage& e) {
     std::cerr << "replay_eval: error: " << e.what() << "\n(see replay_eval --help)\n";

@@ -118,6 +118,20 @@ TEST_F(Recorded, SummaryStatesTheMission) {
   EXPECT_DOUBLE_EQ(s.duration_s, 30.0);
   m.addSimStatus(125.0, "ground: stuck at (29.6, 0.0)");
   EXPECT_TRUE(m.summarize(cov).ground_stuck);
+  EXPECT_TRUE(m.summarize(cov).fall_events.empty());
+}
+
+// A drive over a drop is a fall, counted apart from stuck events, in metrics.json and the report.
+TEST_F(Recorded, AFallIsItsOwnEvent) {
+  m.addSimStatus(122.0, "ground: fall: drove over a drop of 2.00 m at (12.0, 8.8)", 0, true);
+  m.addSimStatus(122.5, "ground: fall: drove over a drop of 2.00 m at (12.0, 8.8)", 0, true);
+  const MissionSummary s = m.summarize(cov);
+  ASSERT_EQ(s.fall_events.size(), 1u);  // the same status twice is one event
+  EXPECT_FALSE(s.ground_stuck);
+  const YAML::Node j = YAML::Load(metricsToJson(s).dump());
+  EXPECT_EQ(j["ground"]["falls"].as<int>(), 1);
+  EXPECT_NE(j["ground"]["fall_events"][0]["status"].as<std::string>().find("drop of 2.00 m"),
+            std::string::npos);
 }
 
 TEST_F(Recorded, MetricsJsonRoundTripsWithTheRequiredKeys) {

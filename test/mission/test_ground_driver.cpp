@@ -42,7 +42,8 @@ class StairsGallery : public ::testing::Test {
       d->step(kDt);
       r.max_v = std::max(r.max_v, std::abs(d->linearSpeed()));
       r.max_w = std::max(r.max_w, std::abs(d->angularSpeed()));
-      if (!d->stuck()) r.max_dv = std::max(r.max_dv, std::abs(d->linearSpeed() - v_prev));
+      if (!d->stuck() && !d->fallen())
+        r.max_dv = std::max(r.max_dv, std::abs(d->linearSpeed() - v_prev));
       v_prev = d->linearSpeed();
     }
     return r;
@@ -71,6 +72,8 @@ TEST_F(StairsGallery, StopsAtTheFootOfTheStairs) {
   drive(&d, 90.0);
   EXPECT_NE(d.state(), DriveState::kArrived);
   EXPECT_TRUE(d.stuck());
+  EXPECT_FALSE(d.fallen());
+  EXPECT_EQ(d.fallEvents(), 0u);
   EXPECT_GE(d.stuckEvents(), 1u);
   const Vec3d p = d.pose().translation();
   EXPECT_GT(p.x(), 28.5) << d.stuckReason();  // it drove the whole tunnel
@@ -86,24 +89,30 @@ TEST_F(StairsGallery, StopsAtTheFootOfTheStairs) {
   EXPECT_GT(d.refusedSteps(), 100u);
 }
 
-TEST_F(StairsGallery, StopsAtThePitEdge) {
+// Driven over the pit's rim: a fall (a real robot would go over the edge), not a stuck event; the
+// simulator holds the robot at the rim. The stairs' 0.2 m step up is no fall (above).
+TEST_F(StairsGallery, DrivingOverThePitsRimIsAFall) {
   const World::Info& info = world_->info();
   GroundDriver d(*check_, GroundDriverConfig(), info.start_W, info.start_yaw_rad);
   d.setPath({Vec3d(2, 0, 0), Vec3d(12, 0, 0), Vec3d(12, 14, 0)});
   drive(&d, 60.0);
-  EXPECT_TRUE(d.stuck());
+  EXPECT_TRUE(d.fallen());
+  EXPECT_FALSE(d.stuck());
+  EXPECT_EQ(d.fallEvents(), 1u);
+  EXPECT_EQ(d.stuckEvents(), 0u);
   const Vec3d p = d.pose().translation();
   EXPECT_NEAR(p.x(), 12.0, 0.3);
-  EXPECT_GT(p.y(), 7.5) << d.stuckReason();
+  EXPECT_GT(p.y(), 7.5) << d.fallReason();
   EXPECT_LT(p.y(), 8.75);  // the pit begins at y = 8.75
   EXPECT_NEAR(p.z(), 0.0, 0.05);
-  EXPECT_NE(d.stuckReason().find("down"), std::string::npos) << d.stuckReason();
+  EXPECT_NE(d.fallReason().find("over a drop of 2.00 m"), std::string::npos) << d.fallReason();
   // A new goal back towards the junction frees it.
   d.setGoal(Vec3d(12, 2, 0));
   drive(&d, 30.0);
   EXPECT_EQ(d.state(), DriveState::kArrived);
-  EXPECT_FALSE(d.stuck());
-  EXPECT_EQ(d.stuckEvents(), 1u);
+  EXPECT_FALSE(d.fallen());
+  EXPECT_EQ(d.fallEvents(), 1u);
+  EXPECT_EQ(d.stuckEvents(), 0u);
 }
 
 TEST(GroundDriver, DrivesAClearCorridorWithinItsLimits) {

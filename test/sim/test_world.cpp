@@ -167,8 +167,41 @@ TEST(WorldQueries, WallRoughnessStaysOutOfAJunction) {
   EXPECT_GT(rock, 10);
 }
 
+// A flat tunnel and a 12° sloped tunnel (two tunnel entries) meeting at a vertex: the floor along
+// the way from one into the other has no step (the flat tunnel's joint disc used to carve the
+// slope's floor down to its own, leaving 2 m · tan 12° = 0.43 m at its edge); the same within one
+// tunnel's polyline.
+TEST(WorldQueries, GradesJoinSmoothlyAtAVertexOfTwoTunnels) {
+  const double rise = 10.0 * std::tan(12.0 * M_PI / 180.0);
+  const std::string slope = "[[10, 0, 0], [20, 0, " + std::to_string(rise) + "]]";
+  for (const std::string& tunnels :
+       {"[{name: flat, points: [[0, 0, 0], [10, 0, 0]], width_m: 4.0, height_m: 3.0}, "
+        "{name: slope, points: " +
+            slope + ", width_m: 4.0, height_m: 3.0}]",
+        "[{name: one, points: [[0, 0, 0], [10, 0, 0], [20, 0, " + std::to_string(rise) +
+            "]], width_m: 4.0, height_m: 3.0}]"}) {
+    const World w = World::fromYamlString(
+        "name: grade\nstart: {position: [1, 0, 0]}\ntunnels: " + tunnels + "\n");
+    double z_prev = 0.0, max_step = 0.0;
+    for (double x = 5.0; x <= 18.0; x += 0.05) {
+      for (const double y : {-1.5, 0.0, 1.5}) {
+        const auto levels = w.groundLevels(x, y);
+        ASSERT_FALSE(levels.empty()) << x << ", " << y;
+        if (y == 0.0) {
+          max_step = std::max(max_step, std::abs(levels.back().z_m - z_prev));
+          z_prev = levels.back().z_m;
+        }
+        // The floor at the slope's side follows the slope's plane (no lip at the disc's edge).
+        const double plane = x <= 10.0 ? 0.0 : (x - 10.0) * rise / 10.0;
+        EXPECT_NEAR(levels.back().z_m, plane, 0.06) << tunnels << " at " << x << ", " << y;
+      }
+    }
+    EXPECT_LT(max_step, 0.05) << tunnels;
+  }
+}
+
 TEST(WorldYaml, EveryShippedWorldLoads) {
-  for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain"}) {
+  for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain", "drop_cavern"}) {
     const World w =
         World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/" + name + ".yaml");
     EXPECT_EQ(w.info().name, name);

@@ -81,6 +81,8 @@ struct MissionSummary {
   // Robots.
   bool ground_stuck = false;
   std::vector<StatusRecord> stuck_events;
+  //! drives over a drop the simulator refused (a real robot would have fallen): never a stuck
+  std::vector<StatusRecord> fall_events;
   double ground_distance_m = 0.0, aerial_distance_m = 0.0;
   // Computation.
   std::vector<NodeCpuRecord> node_cpu;
@@ -112,8 +114,8 @@ class MissionMetrics {
   /// used when no handoff record gives one.
   void setPayloadEstimate(double bytes, const std::string& source);
   /// The simulator's status: `stuck` 1 / 0 says whether the ground robot is stuck; -1 reads it from
-  /// the text ("stuck" not followed by false/0/no).
-  void addSimStatus(double t_s, const std::string& text, int stuck = -1);
+  /// the text ("stuck" not followed by false/0/no). `fall`: the robot drove over a drop.
+  void addSimStatus(double t_s, const std::string& text, int stuck = -1, bool fall = false);
   /// A planner's status (kept when it changes).
   void addPlannerStatus(EvalRobot r, double t_s, const std::string& text);
   void setNodeCpu(std::vector<NodeCpuRecord> cpu) { cpu_ = std::move(cpu); }
@@ -149,6 +151,7 @@ class MissionMetrics {
   std::vector<HandoffRecord> handoffs_;
   std::vector<StatusRecord> status_;
   std::vector<StatusRecord> stuck_;
+  std::vector<StatusRecord> falls_;
   std::string last_status_[kNumEvalRobots];
   double map_bytes_ = kNoValue, payload_estimate_ = kNoValue;
   std::string map_source_, payload_estimate_source_;

@@ -28,6 +28,9 @@ struct GroundDriverConfig {
   double turn_in_place_rad = 0.7;  //!< larger heading errors turn on the spot, (0, pi]
   double heading_gain = 2.0;       //!< angular speed per rad of heading error [1/s], > 0
   double max_substep_m = 0.05;     //!< translation checked per sub-step [m], > 0
+  //! a refused move whose footprint would hang over a floor more than this lower is a fall (a
+  //! real robot would go over the edge), not merely stuck [m], > 0
+  double fall_drop_m = 0.3;
   void validate() const;
 };
 
@@ -60,6 +63,11 @@ class GroundDriver {
   bool stuck() const { return stuck_; }
   const std::string& stuckReason() const { return stuck_reason_; }
   std::size_t stuckEvents() const { return stuck_events_; }
+  /// True from a refused move over a drop (fall_drop_m) until the robot has moved 0.25 m away;
+  /// such a move is a fall, not a stuck event. fallReason() says where and how deep.
+  bool fallen() const { return fallen_; }
+  const std::string& fallReason() const { return fall_reason_; }
+  std::size_t fallEvents() const { return fall_events_; }
   std::size_t refusedSteps() const { return refused_steps_; }
   double distanceDrivenM() const { return distance_m_; }
   const GroundDriverConfig& config() const { return config_; }
@@ -79,6 +87,9 @@ class GroundDriver {
   Vec2d stuck_xy_ = Vec2d::Zero();
   std::string stuck_reason_;
   std::size_t stuck_events_ = 0, refused_steps_ = 0;
+  bool fallen_ = false;
+  std::string fall_reason_;
+  std::size_t fall_events_ = 0;
   double distance_m_ = 0.0;
 };
 

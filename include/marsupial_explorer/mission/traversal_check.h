@@ -26,6 +26,10 @@ class TraversalCheck {
   bool allowed(double x_m, double y_m, double z_ref_m, std::string* why = nullptr) const;
   /// The reason (x, y) near z_ref is not drivable: the first broken limit under the footprint.
   std::string explain(double x_m, double y_m, double z_ref_m) const;
+  /// The deepest drop under the footprint disc at (x, y), or the ring of cells around it whose
+  /// steps the reachability checks, from the floor at z_ref: a cell with no floor near z_ref but
+  /// one more than min_drop_m below it (a ledge, a pit). 0 when none is deeper [m].
+  double dropUnder(double x_m, double y_m, double z_ref_m, double min_drop_m) const;
 
   const ReachabilityMap& reachability() const { return reach_; }
   const Reachability::Config& config() const { return config_; }

@@ -105,6 +105,7 @@ class MissionSimNode {
   std::size_t commands_dropped_ = 0, aerial_waypoints_ = 0, ground_commands_ = 0;
   std::string launch_reason_;
   bool last_stuck_ = false;
+  bool last_fallen_ = false;
   AerialState last_aerial_state_ = AerialState::kMounted;
 };
 

@@ -70,7 +70,12 @@ class WorldBuilder {
 
   /// One oriented box per segment, a cylinder at every vertex (rounded joints and dead ends) and,
   /// with roughness, blocks protruding from the walls.
-  void addTunnel(const TunnelSpec& t);
+  void addTunnel(const TunnelSpec& t) { addTunnels({t}); }
+  /// The tunnels of a world, together: a vertex's joint cylinder is lifted to the floor of the
+  /// steepest segment that starts or ends at that point, in any of the tunnels (a flat tunnel
+  /// meeting a sloped one at a vertex would otherwise carve the slope's floor down to its own
+  /// and leave a step of half its width times the grade at the edge of its disc).
+  void addTunnels(const std::vector<TunnelSpec>& tunnels);
   /// One solid box per step.
   void addStairs(const StairsSpec& s);
   /// Adds the tunnels' roughness blocks once every free volume is carved: a block whose wall is
