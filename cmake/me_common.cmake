@@ -18,8 +18,22 @@ me_add_gtest(test_common
   test/common/test_segment_geometry.cpp
   LIBS me_common)
 
+# me_cloud_io: the one loader of cloud files (PCD, PLY, KITTI .bin) for every tool. No ROS; PCL
+# (lzf only) in pcd_file.cpp.
+add_library(me_cloud_io
+  src/common/cloud_file.cpp
+  src/common/pcd_file.cpp
+  src/common/ply_file.cpp)
+target_link_libraries(me_cloud_io PUBLIC me_common PRIVATE ${PCL_IO_LIBRARIES})
+target_include_directories(me_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+me_add_gtest(test_cloud_file test/common/test_cloud_file.cpp LIBS me_cloud_io ${PCL_IO_LIBRARIES})
+if(TARGET test_cloud_file)
+  target_include_directories(test_cloud_file SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+endif()
+
 me_add_benchmark(bench_polygon_raster bench/bench_polygon_raster.cpp LIBS me_common)
 
-install(TARGETS me_common
+install(TARGETS me_common me_cloud_io
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
