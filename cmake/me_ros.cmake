@@ -1,5 +1,6 @@
 # me_ros: message conversions, parameter loading and the node classes. The only ROS-aware library.
 add_library(me_ros
+  src/ros/cloud_decode.cpp
   src/ros/conversions.cpp
   src/ros/diagnostics.cpp
   src/ros/graph_markers.cpp
@@ -12,7 +13,8 @@ add_executable(graph_visualizer_node src/nodes/graph_visualizer_node.cpp)
 target_link_libraries(graph_visualizer_node me_ros)
 me_use_ros(graph_visualizer_node)
 
-me_add_gtest(test_ros_conversions test/ros/test_conversions.cpp LIBS me_ros)
+me_add_gtest(test_ros_conversions test/ros/test_conversions.cpp test/ros/test_cloud_decode.cpp
+  LIBS me_ros)
 if(TARGET test_ros_conversions)
   me_use_ros(test_ros_conversions)
 endif()
