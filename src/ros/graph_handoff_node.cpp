@@ -2,6 +2,7 @@
 
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/handoff/graph_transform.h"
+#include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/ros/handoff_log.h"
 #include "marsupial_explorer/ros/param_reader.h"
@@ -9,7 +10,6 @@
 #include <marsupial_explorer/DeploymentZone.h>
 #include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/NavigationGraph.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include <algorithm>
@@ -70,13 +70,20 @@ void readLimits(ParamReader& p, HandoffLimits* l) {
   l->max_edges = static_cast<std::size_t>(max_edges);
 }
 
-std::vector<Vec3f> cloudPoints(const sensor_msgs::PointCloud2& cloud, const Transform& T) {
-  std::vector<Vec3f> pts;
-  pts.reserve(static_cast<std::size_t>(cloud.width) * cloud.height);
-  sensor_msgs::PointCloud2ConstIterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+/// The finite points of a cloud moved by T, or the reason it is refused (a malformed cloud, or
+/// one without a single finite point).
+std::string cloudPoints(const sensor_msgs::PointCloud2& cloud, const Transform& T,
+                        std::vector<Vec3f>* points) {
+  DecodedCloud c = decodeCloud(cloud);
+  if (!c.ok()) return c.error;
+  if (c.points.empty()) {
+    return "no finite points (" + std::to_string(c.nonfinite) + " non-finite of " +
+           std::to_string(static_cast<std::size_t>(cloud.width) * cloud.height) + ")";
+  }
   const Eigen::Isometry3f Tf = T.cast<float>();
-  for (; x != x.end(); ++x, ++y, ++z) pts.push_back(Tf * Vec3f(*x, *y, *z));
-  return pts;
+  for (Vec3f& p : c.points) p = Tf * p;
+  *points = std::move(c.points);
+  return "";
 }
 
 }  // namespace
@@ -142,15 +149,22 @@ void GraphHandoffNode::scanDropped(const sensor_msgs::PointCloud2::ConstPtr& msg
 }
 
 void GraphHandoffNode::scanCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  std::string why;
+  std::vector<Vec3f> scan;
   try {
     // The filter let the scan through: its transform is in the buffer, so this does not wait.
-    aerial_scan_ =
-        cloudPoints(*msg, tf2::transformToEigen(tf_buffer_.lookupTransform(
-                              config_.aerial_frame, msg->header.frame_id, msg->header.stamp)));
-  } catch (const std::runtime_error& e) {  // a tf2::TransformException, or no x, y, z fields
-    ROS_WARN_THROTTLE(5.0, "aerial scan dropped (%zu so far): %s", ++scans_dropped_, e.what());
+    why = cloudPoints(*msg,
+                      tf2::transformToEigen(tf_buffer_.lookupTransform(
+                          config_.aerial_frame, msg->header.frame_id, msg->header.stamp)),
+                      &scan);
+  } catch (const tf2::TransformException& e) {
+    why = e.what();
+  }
+  if (!why.empty()) {  // the latest good scan stays
+    ROS_WARN_THROTTLE(5.0, "aerial scan dropped (%zu so far): %s", ++scans_dropped_, why.c_str());
     return;
   }
+  aerial_scan_ = std::move(scan);
   aerial_scan_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
 }
 
@@ -171,10 +185,8 @@ bool GraphHandoffNode::colocalize(mmsg::Colocalize::Request& req, mmsg::Colocali
     return true;
   }
   std::vector<Vec3f> ground;
-  try {
-    ground = cloudPoints(req.scan, Transform::Identity());
-  } catch (const std::runtime_error& e) {
-    res.message = std::string("refused: the ground scan has no x, y, z fields: ") + e.what();
+  if (const std::string why = cloudPoints(req.scan, Transform::Identity(), &ground); !why.empty()) {
+    res.message = "refused: the ground scan is malformed: " + why;
     ROS_WARN("colocalize %s", res.message.c_str());
     return true;
   }

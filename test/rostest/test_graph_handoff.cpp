@@ -244,6 +244,26 @@ TEST(GraphHandoffNode, ColocalizesThenHandsOffInTheAerialFrame) {
   EXPECT_NEAR(p.x, expected.x(), 0.3);
   EXPECT_NEAR(p.y, expected.y(), 0.3);
   EXPECT_EQ(l.graphs[0].header.frame_id, "aerial/odom");
+
+  // Clouds whose data is shorter than width x height x point_step, as the aerial scan and as the
+  // ground scan (the node used to die of both): refused with the reason, the node answers and
+  // keeps its last good aerial scan.
+  sensor_msgs::PointCloud2 short_aerial = toCloud(aerial, "aerial/odom");
+  short_aerial.data.resize(short_aerial.data.size() / 2);
+  pub.publish(short_aerial);
+  ros::WallDuration(1.0).sleep();
+  mmsg::Colocalize bad;
+  bad.request.scan = toCloud(ground, "map");
+  bad.request.scan.data.clear();
+  ASSERT_TRUE(ros::service::call("/aerial2/colocalize", bad)) << "the node died";
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.message.find("ground scan is malformed: data has 0 bytes"),
+            std::string::npos)
+      << bad.response.message;
+  mmsg::Colocalize again;
+  again.request.scan = toCloud(ground, "map");
+  ASSERT_TRUE(ros::service::call("/aerial2/colocalize", again)) << "the node died";
+  EXPECT_TRUE(again.response.success) << again.response.message;
 }
 
 // The aerial scan arrives in a frame whose TF comes only later, and simulated time does not move:

@@ -69,7 +69,7 @@ class GraphHandoffNode {
   tf2_ros::StaticTransformBroadcaster static_tf_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> scan_filter_;
-  std::atomic<std::size_t> scans_dropped_{0};  //!< no TF in time, or not a cloud of x, y, z
+  std::atomic<std::size_t> scans_dropped_{0};  //!< no TF in time, malformed, or no finite point
   ros::Publisher graph_pub_, zone_pub_, log_pub_;
   ros::ServiceServer colocalize_srv_, handoff_srv_;
 
