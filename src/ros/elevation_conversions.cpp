@@ -12,52 +12,6 @@
 
 namespace me {
 
-namespace {
-
-std::uint32_t floatFieldOffset(const sensor_msgs::PointCloud2& cloud, const char* name) {
-  for (const auto& f : cloud.fields) {
-    if (f.name != name) continue;
-    if (f.datatype != sensor_msgs::PointField::FLOAT32) {
-      throw std::invalid_argument(std::string("PointCloud2 field '") + name + "' is not float32");
-    }
-    return f.offset;
-  }
-  throw std::invalid_argument(std::string("PointCloud2 has no field '") + name + "'");
-}
-
-}  // namespace
-
-std::vector<Vec3f> pointsFromCloud(const sensor_msgs::PointCloud2& cloud) {
-  const std::uint32_t ox = floatFieldOffset(cloud, "x");
-  const std::uint32_t oy = floatFieldOffset(cloud, "y");
-  const std::uint32_t oz = floatFieldOffset(cloud, "z");
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  const std::size_t step = cloud.point_step;
-  if (cloud.is_bigendian) throw std::invalid_argument("PointCloud2 is big-endian");
-  if (step < 12 || std::max({ox, oy, oz}) + 4 > step) {
-    throw std::invalid_argument("PointCloud2 point_step too small for its fields");
-  }
-  if (cloud.height > 0 && cloud.row_step < cloud.width * step) {
-    throw std::invalid_argument("PointCloud2 row_step too small");
-  }
-  if (cloud.data.size() < static_cast<std::size_t>(cloud.row_step) * cloud.height) {
-    throw std::invalid_argument("PointCloud2 data shorter than row_step · height");
-  }
-  std::vector<Vec3f> points;
-  points.reserve(n);
-  for (std::uint32_t row = 0; row < cloud.height; ++row) {
-    const std::uint8_t* p = cloud.data.data() + static_cast<std::size_t>(row) * cloud.row_step;
-    for (std::uint32_t i = 0; i < cloud.width; ++i, p += step) {
-      float x, y, z;
-      std::memcpy(&x, p + ox, 4);
-      std::memcpy(&y, p + oy, 4);
-      std::memcpy(&z, p + oz, 4);
-      points.emplace_back(x, y, z);
-    }
-  }
-  return points;
-}
-
 std::int8_t occupancyFromTraversability(float t) {
   if (std::isnan(t)) return -1;
   return static_cast<std::int8_t>(std::lround(100.0 * (1.0 - std::clamp(t, 0.f, 1.f))));

@@ -1,6 +1,7 @@
 #include "marsupial_explorer/ros/elevation_mapping_node.h"
 
 #include "marsupial_explorer/elevation/elevation_map_io.h"
+#include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/elevation_conversions.h"
@@ -109,20 +110,21 @@ bool ElevationMappingNode::tryIntegrate(const sensor_msgs::PointCloud2& cloud) {
   } catch (const tf2::TransformException& e) {
     return false;
   }
-  std::vector<Vec3f> points_S;
-  try {
-    points_S = pointsFromCloud(cloud);
-  } catch (const std::invalid_argument& e) {
+  const DecodedCloud points_S = decodeCloud(cloud);
+  if (!points_S.ok()) {
     ++clouds_malformed_;
     ROS_ERROR_THROTTLE(5.0, "malformed cloud dropped (%zu so far): %s", clouds_malformed_,
-                       e.what());
+                       points_S.error.c_str());
     return true;  // handled: never retried
   }
+  // The decoder drops non-finite points; they count as received and dropped, as in the map.
+  point_stats_.received += points_S.nonfinite;
+  point_stats_.nonfinite += points_S.nonfinite;
   {
     ScopedTimer timer(&update_time_);
     map_->moveTo(T_M_B.translation().head<2>());
     point_stats_ +=
-        map_->integrate(points_S, T_M_S, T_M_B.translation().z() - config_.base_to_ground_m);
+        map_->integrate(points_S.points, T_M_S, T_M_B.translation().z() - config_.base_to_ground_m);
     risk_->updateChanged(map_.get());
   }
   ++clouds_integrated_;

@@ -1,5 +1,7 @@
 #include "marsupial_explorer/ros/semantic_conversions.h"
 
+#include "marsupial_explorer/ros/cloud_decode.h"
+
 #include <sensor_msgs/image_encodings.h>
 #include <opencv2/imgproc.hpp>
 
@@ -95,45 +97,17 @@ cv::Mat labelIdsFromMsg(const sensor_msgs::Image& m) {
                               "' (expected mono8 or mono16)");
 }
 
-std::vector<PointXyzi> lidarPointsFromMsg(const sensor_msgs::PointCloud2& cloud) {
-  int off[4] = {-1, -1, -1, -1};
-  const char* names[4] = {"x", "y", "z", "intensity"};
-  for (const auto& f : cloud.fields) {
-    for (int i = 0; i < 4; ++i) {
-      if (f.name != names[i]) continue;
-      if (f.datatype != sensor_msgs::PointField::FLOAT32) {
-        throw std::invalid_argument(std::string("point field '") + names[i] + "' is not float32");
-      }
-      off[i] = static_cast<int>(f.offset);
-    }
+std::vector<PointXyzi> lidarPointsFromMsg(const sensor_msgs::PointCloud2& cloud,
+                                          std::size_t* nonfinite) {
+  const DecodedCloud c = decodeCloud(cloud, {{"intensity", false}});
+  if (!c.ok()) throw std::invalid_argument(c.error);
+  std::vector<PointXyzi> points(c.points.size());
+  const std::vector<float>& intensity = c.extra[0];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3f& p = c.points[i];
+    points[i] = PointXyzi{p.x(), p.y(), p.z(), intensity.empty() ? 0.f : intensity[i]};
   }
-  for (int i = 0; i < 3; ++i) {
-    if (off[i] < 0) {
-      throw std::invalid_argument(std::string("point cloud has no '") + names[i] + "' field");
-    }
-  }
-  const std::size_t n = std::size_t(cloud.width) * cloud.height;
-  if (cloud.is_bigendian) throw std::invalid_argument("big-endian point clouds are not supported");
-  if (cloud.data.size() < n * cloud.point_step ||
-      cloud.row_step * cloud.height > cloud.data.size()) {
-    throw std::invalid_argument("point cloud data is shorter than width x height x point_step");
-  }
-  for (int i = 0; i < 4; ++i) {
-    if (off[i] >= 0 && off[i] + 4 > static_cast<int>(cloud.point_step)) {
-      throw std::invalid_argument("point field offset beyond point_step");
-    }
-  }
-  std::vector<PointXyzi> points(n);
-  for (std::size_t r = 0; r < cloud.height; ++r) {
-    for (std::size_t c = 0; c < cloud.width; ++c) {
-      const std::uint8_t* p = cloud.data.data() + r * cloud.row_step + c * cloud.point_step;
-      PointXyzi& q = points[r * cloud.width + c];
-      std::memcpy(&q.x, p + off[0], 4);
-      std::memcpy(&q.y, p + off[1], 4);
-      std::memcpy(&q.z, p + off[2], 4);
-      if (off[3] >= 0) std::memcpy(&q.intensity, p + off[3], 4);
-    }
-  }
+  if (nonfinite) *nonfinite = c.nonfinite;
   return points;
 }
 

@@ -190,7 +190,9 @@ void SemanticFusionNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr&
   }
   std::vector<PointXyzi> points_L;
   try {
-    points_L = lidarPointsFromMsg(*cloud);
+    std::size_t nonfinite = 0;
+    points_L = lidarPointsFromMsg(*cloud, &nonfinite);
+    points_nonfinite_ += nonfinite;
   } catch (const std::exception& e) {
     drop("bad cloud", e.what());
     return;
@@ -234,6 +236,7 @@ void SemanticFusionNode::publishDiagnostics(const ros::TimerEvent&) {
   kv("clouds", std::to_string(clouds_));
   kv("dropped", std::to_string(dropped));
   for (const auto& [reason, count] : dropped_) kv("dropped: " + reason, std::to_string(count));
+  kv("points dropped: non-finite", std::to_string(points_nonfinite_));
   kv("fraction with semantics", std::to_string(last_fraction_));
   kv("image processing mean [ms]", std::to_string(image_timing_.meanS() * 1e3));
   kv("cloud processing mean [ms]", std::to_string(cloud_timing_.meanS() * 1e3));

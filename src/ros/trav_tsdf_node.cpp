@@ -1,6 +1,7 @@
 #include "marsupial_explorer/ros/trav_tsdf_node.h"
 
 #include "marsupial_explorer/common/colormap.h"
+#include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/param_reader.h"
@@ -9,7 +10,6 @@
 #include "marsupial_explorer/tsdf/tsdf_mirror.h"
 
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <sensor_msgs/PointField.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include <cstring>
@@ -20,21 +20,6 @@ namespace me {
 namespace mmsg = ::marsupial_explorer;
 
 namespace {
-
-/// Byte offset of a float32 field, or -1 when absent; throws when present with another type.
-int floatField(const sensor_msgs::PointCloud2& msg, const std::string& name) {
-  for (const auto& f : msg.fields) {
-    if (f.name != name) continue;
-    if (f.datatype != sensor_msgs::PointField::FLOAT32 || f.count != 1) {
-      throw std::invalid_argument("field '" + name + "' must be one float32");
-    }
-    if (f.offset + 4 > msg.point_step) {
-      throw std::invalid_argument("field '" + name + "' lies outside point_step");
-    }
-    return static_cast<int>(f.offset);
-  }
-  return -1;
-}
 
 TravTsdfNode::Config readConfig(ParamReader& p) {
   TravTsdfNode::Config c;
@@ -80,40 +65,14 @@ TravTsdfNode::Config readConfig(ParamReader& p) {
 }  // namespace
 
 TsdfInputCloud tsdfCloudFromMsg(const sensor_msgs::PointCloud2& msg, bool read_traversability) {
-  if (msg.is_bigendian) throw std::invalid_argument("big-endian clouds are not supported");
-  const int ox = floatField(msg, "x"), oy = floatField(msg, "y"), oz = floatField(msg, "z");
-  if (ox < 0 || oy < 0 || oz < 0) throw std::invalid_argument("cloud has no float32 x, y, z");
-  const int ot = read_traversability ? floatField(msg, "traversability") : -1;
-  if (read_traversability && ot < 0) {
-    throw std::invalid_argument("cloud has no 'traversability' field (use_traversability: true)");
-  }
-  const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
-  if (static_cast<std::size_t>(msg.point_step) * msg.width > msg.row_step ||
-      static_cast<std::size_t>(msg.row_step) * msg.height > msg.data.size()) {
-    throw std::invalid_argument("cloud data (" + std::to_string(msg.data.size()) +
-                                " bytes) does not hold " + std::to_string(msg.height) + " x " +
-                                std::to_string(msg.width) + " points of " +
-                                std::to_string(msg.point_step) + " bytes");
-  }
+  DecodedCloud c = decodeCloud(msg, {{"traversability", read_traversability}});
+  if (!c.ok()) throw std::invalid_argument(c.error);
   TsdfInputCloud out;
-  out.rows = static_cast<int>(msg.height);
-  out.cols = static_cast<int>(msg.width);
-  out.points.resize(n);
-  if (ot >= 0) out.traversability.resize(n);
-  auto at = [&](const std::uint8_t* p, int off) {
-    float v;
-    std::memcpy(&v, p + off, 4);
-    return v;
-  };
-  std::size_t k = 0;
-  for (std::uint32_t row = 0; row < msg.height; ++row) {
-    const std::uint8_t* base = msg.data.data() + static_cast<std::size_t>(row) * msg.row_step;
-    for (std::uint32_t col = 0; col < msg.width; ++col, ++k) {
-      const std::uint8_t* p = base + static_cast<std::size_t>(col) * msg.point_step;
-      out.points[k] = Vec3f(at(p, ox), at(p, oy), at(p, oz));
-      if (ot >= 0) out.traversability[k] = at(p, ot);
-    }
-  }
+  out.rows = static_cast<int>(c.rows);
+  out.cols = static_cast<int>(c.cols);
+  out.points = std::move(c.points);
+  if (read_traversability) out.traversability = std::move(c.extra[0]);
+  out.nonfinite = c.nonfinite;
   return out;
 }
 
@@ -193,8 +152,10 @@ void TravTsdfNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) 
     drop("bad cloud", e.what());
     return;
   }
+  points_nonfinite_ += cloud.nonfinite;
   if (cloud.points.empty()) {
-    drop("empty cloud", "no points in frame '" + msg->header.frame_id + "'");
+    drop("empty cloud", "no finite points in frame '" + msg->header.frame_id + "' (" +
+                            std::to_string(cloud.nonfinite) + " non-finite)");
     return;
   }
   const std::string sensor_frame =
@@ -333,6 +294,7 @@ void TravTsdfNode::publishDiagnostics() {
   add("clouds_dropped", dropped);
   for (const auto& [reason, count] : dropped_) add("dropped: " + reason, count);
   add("points_integrated", points_);
+  add("points_dropped_nonfinite", points_nonfinite_);
   add("integration_time_last_ms", 1e3 * integrate_time_.lastS());
   add("integration_time_mean_ms", 1e3 * integrate_time_.meanS());
   add("integration_time_max_ms", 1e3 * integrate_time_.maxS());

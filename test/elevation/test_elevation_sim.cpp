@@ -7,6 +7,7 @@
 // simulator's field-descriptor parser does.
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/elevation/elevation_params.h"
+#include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/elevation_conversions.h"
 #include "marsupial_explorer/ros/sim_bag_writer.h"
 #include "marsupial_explorer/ros/sim_conversions.h"
@@ -218,7 +219,7 @@ Agreement runOnSimBag(const std::string& world_name, const std::vector<Vec2d>& w
     }
     const Transform& T_M_B = it->second;
     map.moveTo(T_M_B.translation().head<2>());
-    a.points += map.integrate(pointsFromCloud(*cloud), T_M_B * T_B_L, T_M_B.translation().z());
+    a.points += map.integrate(decodeCloud(*cloud).points, T_M_B * T_B_L, T_M_B.translation().z());
     risk.updateChanged(&map);
     if (++clouds % compare_every == 0) compare(map, risk, &truth, on_stairs, &a);
   }
@@ -267,18 +268,18 @@ TEST(ElevationCloudParser, RealAndSimulatedCloudsReadAsTheSharedFieldParserReads
   clouds.push_back(toPointCloud2(LidarModel().scan(w, T_W_L, 1), kSimLidarFrame, ros::Time(1e3)));
   for (const sensor_msgs::PointCloud2& c : clouds) {
     SCOPED_TRACE(c.header.frame_id);
-    const std::vector<Vec3f> ours = pointsFromCloud(c);  // the elevation node's parser
+    const DecodedCloud ours = decodeCloud(c);  // the elevation node's parser
+    ASSERT_TRUE(ours.ok()) << ours.error;
     const std::vector<XyziPoint> ref = readXyzi(layoutOf(c), c.data.data(), c.data.size());
-    ASSERT_EQ(ours.size(), ref.size());
     std::size_t finite = 0;
     for (std::size_t i = 0; i < ref.size(); ++i) {
-      if (std::isnan(ref[i].x)) {
-        ASSERT_TRUE(std::isnan(ours[i].x()));
-        continue;
-      }
+      if (!Vec3f(ref[i].x, ref[i].y, ref[i].z).allFinite()) continue;
+      ASSERT_LT(finite, ours.points.size());
+      ASSERT_EQ(ours.points[finite], Vec3f(ref[i].x, ref[i].y, ref[i].z)) << "point " << i;
       ++finite;
-      ASSERT_EQ(ours[i], Vec3f(ref[i].x, ref[i].y, ref[i].z)) << "point " << i;
     }
+    EXPECT_EQ(ours.points.size(), finite);
+    EXPECT_EQ(ours.nonfinite, ref.size() - finite);
     EXPECT_GT(finite, 30000u);
   }
 }

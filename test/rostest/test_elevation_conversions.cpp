@@ -1,5 +1,7 @@
-// The elevation node's message conversions, without a roscore: PointCloud2 → points (malformed
-// clouds refused), T^g → OccupancyGrid values, the T^g-coloured elevation cloud.
+// The elevation node's message conversions, without a roscore: PointCloud2 → points through the
+// shared decoder (NaN counted, malformed clouds refused), T^g → OccupancyGrid values, the
+// T^g-coloured elevation cloud.
+#include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/elevation_conversions.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace me {
 namespace {
@@ -28,27 +31,27 @@ sensor_msgs::PointCloud2 makeCloud(const std::vector<Vec3f>& pts) {
   return c;
 }
 
-TEST(ElevationConversions, PointsFromCloudKeepsNaNAndRefusesMalformedClouds) {
+TEST(ElevationConversions, TheNodesDecoderCountsNaNAndRefusesMalformedClouds) {
+  // A cloud as PointCloud2Modifier lays it out, through the decoder the node uses.
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto cloud = makeCloud({Vec3f(1, 2, 3), Vec3f(nan, 0, 0), Vec3f(-1, -2, -3)});
-  const auto pts = pointsFromCloud(cloud);
-  ASSERT_EQ(pts.size(), 3u);
-  EXPECT_EQ(pts[0], Vec3f(1, 2, 3));
-  EXPECT_TRUE(std::isnan(pts[1].x()));
-  EXPECT_EQ(pts[2], Vec3f(-1, -2, -3));
+  const DecodedCloud pts = decodeCloud(cloud);
+  ASSERT_TRUE(pts.ok()) << pts.error;
+  EXPECT_EQ(pts.points, (std::vector<Vec3f>{Vec3f(1, 2, 3), Vec3f(-1, -2, -3)}));
+  EXPECT_EQ(pts.nonfinite, 1u);
 
   auto no_z = cloud;
   no_z.fields[2].name = "w";
-  EXPECT_THROW(pointsFromCloud(no_z), std::invalid_argument);
-  auto doubles = cloud;
-  doubles.fields[0].datatype = sensor_msgs::PointField::FLOAT64;
-  EXPECT_THROW(pointsFromCloud(doubles), std::invalid_argument);
+  EXPECT_EQ(decodeCloud(no_z).error, "no field 'z'");
   auto truncated = cloud;
   truncated.data.resize(truncated.data.size() - 1);
-  EXPECT_THROW(pointsFromCloud(truncated), std::invalid_argument);
+  EXPECT_NE(decodeCloud(truncated).error.find("too short"), std::string::npos);
+  auto longer = cloud;
+  longer.data.resize(longer.data.size() + 16);
+  EXPECT_NE(decodeCloud(longer).error.find("too long"), std::string::npos);
   auto tiny_step = cloud;
   tiny_step.point_step = 8;
-  EXPECT_THROW(pointsFromCloud(tiny_step), std::invalid_argument);
+  EXPECT_FALSE(decodeCloud(tiny_step).ok());
 }
 
 TEST(ElevationConversions, OccupancyIsRiskInPercentAndMinusOneForUnknown) {

@@ -92,6 +92,11 @@ TEST(SemanticConversions, CloudsInAndOut) {
   ASSERT_EQ(back.size(), 2u);
   EXPECT_FLOAT_EQ(back[0].z, 3.f);
   EXPECT_FLOAT_EQ(back[0].intensity, 4.f);
+  std::vector<SemanticPoint> with_nan = pts;
+  with_nan.push_back(SemanticPoint{std::nanf(""), 0, 0, 7, 0.5f, 2});
+  std::size_t nonfinite = 0;
+  EXPECT_EQ(lidarPointsFromMsg(toMsg(with_nan, h), &nonfinite).size(), 2u);  // NaN dropped
+  EXPECT_EQ(nonfinite, 1u);
   sensor_msgs::PointCloud2 no_z = m;
   no_z.fields.erase(no_z.fields.begin() + 2);
   EXPECT_THROW(lidarPointsFromMsg(no_z), std::invalid_argument);

@@ -1,5 +1,6 @@
-// Conversions of the elevation module to standard ROS messages: PointCloud2 in, OccupancyGrid
-// (0-100 = risk, -1 unknown) and a T^g-coloured PointCloud2 out. Pure functions, thread-safe.
+// Conversions of the elevation module to standard ROS messages: OccupancyGrid (0-100 = risk, -1
+// unknown) and a T^g-coloured PointCloud2 out (clouds in: ros/cloud_decode.h). Pure functions,
+// thread-safe.
 #pragma once
 
 #include "marsupial_explorer/common/traversability_grid.h"
@@ -11,10 +12,6 @@
 #include <vector>
 
 namespace me {
-
-/// The x, y, z float32 fields of a cloud, NaN points kept (the map counts them). Throws
-/// std::invalid_argument when x, y or z is missing or not float32, or the data is too short.
-std::vector<Vec3f> pointsFromCloud(const sensor_msgs::PointCloud2& cloud);
 
 /// Occupancy value of a traversability: -1 unknown, else round(100 · (1 - T^g)), which is
 /// 100·R below the hard limits and 100 past them.

@@ -27,8 +27,11 @@ cv::Mat depthFromMsg(const sensor_msgs::Image& image, double scale_m);
 /// mono8 / 8UC1 / mono16 / 16UC1 ids → CV_8UC1 or CV_16UC1 (a view of the message data copied).
 cv::Mat labelIdsFromMsg(const sensor_msgs::Image& image);
 
-/// x, y, z (float32, required) and intensity (float32, optional, else 0) of every point.
-std::vector<PointXyzi> lidarPointsFromMsg(const sensor_msgs::PointCloud2& cloud);
+/// x, y, z and intensity (optional, else 0) of every point with a finite x, y, z, through
+/// decodeCloud() (ros/cloud_decode.h); the others are counted in `nonfinite`. Throws
+/// std::invalid_argument with the decoder's reason on a malformed cloud.
+std::vector<PointXyzi> lidarPointsFromMsg(const sensor_msgs::PointCloud2& cloud,
+                                          std::size_t* nonfinite = nullptr);
 /// Unorganised cloud with fields x y z intensity traversability (float32) label (uint8).
 sensor_msgs::PointCloud2 toMsg(const std::vector<SemanticPoint>& points,
                                const std_msgs::Header& header);

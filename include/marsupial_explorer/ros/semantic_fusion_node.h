@@ -84,6 +84,7 @@ class SemanticFusionNode {
   std::map<std::string, std::size_t> dropped_;  //!< reason → count
   std::map<std::string, ros::WallTime> last_error_;
   std::size_t images_ = 0, clouds_ = 0;
+  std::size_t points_nonfinite_ = 0;  //!< points dropped by the decoder for a NaN / inf x, y, z
   double last_fraction_ = 0.0;
   double last_latency_s_ = 0.0;  //!< wall time − cloud stamp when published
 };

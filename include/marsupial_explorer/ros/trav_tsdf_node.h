@@ -33,13 +33,15 @@
 
 namespace me {
 
-/// Points of a PointCloud2 (float32 x, y, z, optional traversability) in the cloud's frame.
+/// The finite points of a cloud (and their traversability) in the cloud's frame.
 struct TsdfInputCloud {
   std::vector<Vec3f> points;
-  std::vector<float> traversability;  //!< empty when the cloud has no such field
+  std::vector<float> traversability;  //!< one per point, or empty when not read
   int rows = 1, cols = 0;             //!< organised layout (rows > 1) or one row
+  std::size_t nonfinite = 0;          //!< points dropped for a NaN / inf x, y or z
 };
-/// Throws std::invalid_argument on a malformed cloud (missing or non-float32 x/y/z, sizes).
+/// The cloud through decodeCloud() (ros/cloud_decode.h), traversability required when
+/// `read_traversability`. Throws std::invalid_argument with the decoder's reason.
 TsdfInputCloud tsdfCloudFromMsg(const sensor_msgs::PointCloud2& msg, bool read_traversability);
 
 class TravTsdfNode {
@@ -97,6 +99,7 @@ class TravTsdfNode {
   bool full_map_pending_ = false;  //!< the next tsdf_blocks replaces the receivers' maps
   bool occupied_changed_ = false, mesh_changed_ = false;
   std::size_t clouds_ = 0, integrated_ = 0, points_ = 0, block_msgs_ = 0, voxels_cleared_ = 0;
+  std::size_t points_nonfinite_ = 0;  //!< dropped by the decoder for a NaN / inf x, y, z
   TsdfIntegrationStats last_stats_;
   TimingStats integrate_time_;
   static constexpr double kErrorPeriodS = 5.0;  //!< one error line per cause per period
