@@ -1,7 +1,6 @@
 # me_elevation: robot-centric elevation map, terrain risk and footprint queries (paper §III-A).
-# ROS-free; PCL only in cloud_file.cpp (PRIVATE), yaml-cpp only in elevation_params.cpp.
+# ROS-free; yaml-cpp only in elevation_params.cpp (cloud files: me_cloud_io).
 add_library(me_elevation
-  src/elevation/cloud_file.cpp
   src/elevation/cloud_map.cpp
   src/elevation/elevation_map.cpp
   src/elevation/elevation_map_io.cpp
@@ -9,8 +8,7 @@ add_library(me_elevation
   src/elevation/footprint_query.cpp
   src/elevation/terrain_risk.cpp
   src/elevation/terrain_risk_naive.cpp)
-target_link_libraries(me_elevation PUBLIC me_common PRIVATE ${PCL_LIBRARIES} yaml-cpp)
-target_include_directories(me_elevation SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(me_elevation PUBLIC me_common PRIVATE yaml-cpp)
 
 install(TARGETS me_elevation
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -23,14 +21,21 @@ me_add_gtest(test_elevation
   test/elevation/test_terrain_risk.cpp
   LIBS me_elevation)
 me_add_gtest(test_elevation_real_data test/elevation/test_elevation_real_data.cpp
-  LIBS me_elevation)
+  LIBS me_elevation me_cloud_io)
 
 # Offline tool (no roscore): cloud file -> grid layers as PCD + PNG.
 add_executable(terrain_risk src/tools/terrain_risk.cpp)
-target_link_libraries(terrain_risk me_elevation ${PCL_LIBRARIES} ${OpenCV_LIBS}
+target_link_libraries(terrain_risk me_elevation me_cloud_io ${PCL_LIBRARIES} ${OpenCV_LIBS}
   Boost::program_options)
 target_include_directories(terrain_risk SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 install(TARGETS terrain_risk RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+me_add_gtest(test_terrain_risk_tool test/elevation/test_terrain_risk_tool.cpp LIBS me_common)
+if(TARGET test_terrain_risk_tool)
+  add_dependencies(test_terrain_risk_tool terrain_risk)
+  target_include_directories(test_terrain_risk_tool PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
+  target_compile_definitions(test_terrain_risk_tool PRIVATE
+    ME_TERRAIN_RISK="$<TARGET_FILE:terrain_risk>")
+endif()
 
 # ROS side: the node class, its conversions and the executable.
 add_library(me_elevation_ros

@@ -26,11 +26,10 @@ endif()
 
 # Offline tool (no roscore): two scan files -> T_target_source, fitness, time.
 add_executable(colocalize src/tools/colocalize.cpp)
-target_link_libraries(colocalize me_handoff ${PCL_LIBRARIES} Boost::program_options)
-target_include_directories(colocalize SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(colocalize PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(colocalize me_handoff me_cloud_io Boost::program_options)
 me_add_gtest(test_colocalize_tool test/handoff/test_colocalize_tool.cpp LIBS me_common)
 if(TARGET test_colocalize_tool)
+  target_include_directories(test_colocalize_tool PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
   me_use_ros(test_colocalize_tool)
   add_dependencies(test_colocalize_tool colocalize)
   target_compile_definitions(test_colocalize_tool PRIVATE

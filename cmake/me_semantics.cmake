@@ -1,5 +1,5 @@
 # me_semantics: terrain segmentation backends, normals from depth, T^s decay, LiDAR projection
-# (paper §III-B). No ROS. OpenCV (core imgproc dnn) and yaml-cpp; PCL only in point_cloud_io.cpp.
+# (paper §III-B). No ROS. OpenCV (core imgproc dnn) and yaml-cpp; cloud files through me_cloud_io.
 add_library(me_semantics
   src/semantics/calibration_io.cpp
   src/semantics/camera_model.cpp
@@ -10,8 +10,7 @@ add_library(me_semantics
   src/semantics/semantic_fusion.cpp
   src/semantics/semantic_projector.cpp
   src/semantics/traversability_decay.cpp)
-target_include_directories(me_semantics SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(me_semantics PUBLIC me_common ${OpenCV_LIBS} PRIVATE yaml-cpp ${PCL_LIBRARIES})
+target_link_libraries(me_semantics PUBLIC me_common me_cloud_io ${OpenCV_LIBS} PRIVATE yaml-cpp)
 
 me_add_gtest(test_semantics
   test/semantics/test_calibration_io.cpp
@@ -58,6 +57,7 @@ target_link_libraries(semantic_project me_semantics)
 install(TARGETS semantic_project RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 me_add_gtest(test_semantic_project test/semantics/test_semantic_project.cpp LIBS me_semantics)
 if(TARGET test_semantic_project)
+  target_include_directories(test_semantic_project PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
   target_compile_definitions(test_semantic_project PRIVATE
     ME_SEMANTIC_PROJECT="$<TARGET_FILE:semantic_project>")
   add_dependencies(test_semantic_project semantic_project)

@@ -40,8 +40,7 @@ target_link_libraries(trav_tsdf_node me_tsdf_ros)
 me_use_ros(trav_tsdf_node)
 
 add_executable(tsdf_integrate src/tools/tsdf_integrate.cpp)
-target_link_libraries(tsdf_integrate me_tsdf_ros ${PCL_LIBRARIES} Boost::program_options)
-target_include_directories(tsdf_integrate SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(tsdf_integrate me_tsdf_ros me_cloud_io Boost::program_options)
 me_use_ros(tsdf_integrate)
 
 install(TARGETS me_tsdf_ros trav_tsdf_node tsdf_integrate
@@ -51,6 +50,9 @@ install(TARGETS me_tsdf_ros trav_tsdf_node tsdf_integrate
 
 # The tool on the real Luminar recording and on PCD scans of an analytic world.
 me_add_gtest(test_tsdf_integrate test/tsdf/test_tsdf_integrate.cpp LIBS me_tsdf)
+if(TARGET test_tsdf_integrate)
+  target_include_directories(test_tsdf_integrate PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
+endif()
 if(TARGET test_tsdf_integrate)
   add_dependencies(test_tsdf_integrate tsdf_integrate)
   target_compile_definitions(test_tsdf_integrate PRIVATE

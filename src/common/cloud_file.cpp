@@ -122,8 +122,13 @@ CloudFile loadCloudFile(const std::string& path, const CloudFileLimits& limits) 
   if (!(limits.max_points > 0) || !(limits.max_abs_coordinate_m > 0.0)) {
     throw std::invalid_argument("CloudFileLimits: max_points and max_abs_coordinate_m must be > 0");
   }
+  using Reader = CloudFile (*)(const std::string&, std::uint64_t, const CloudFileLimits&);
+  Reader read = nullptr;
+  if (endsWithNoCase(path, ".pcd")) read = cloud_file_detail::readPcd;
+  if (endsWithNoCase(path, ".ply")) read = cloud_file_detail::readPly;
+  if (endsWithNoCase(path, ".bin")) read = cloud_file_detail::readKittiBin;
+  if (!read) throw CloudFileError(path, "unknown extension (expected .pcd, .ply or KITTI .bin)");
   struct stat st {};
-  if (path.empty()) throw CloudFileError(path, "no path given");
   if (::stat(path.c_str(), &st) != 0) {
     throw CloudFileError(path, errno == ENOENT
                                    ? std::string("no such file")
@@ -131,12 +136,8 @@ CloudFile loadCloudFile(const std::string& path, const CloudFileLimits& limits) 
   }
   if (S_ISDIR(st.st_mode)) throw CloudFileError(path, "is a directory, not a cloud file");
   if (!S_ISREG(st.st_mode)) throw CloudFileError(path, "is not a regular file");
-  const auto bytes = static_cast<std::uint64_t>(st.st_size);
-  if (bytes == 0) throw CloudFileError(path, "is empty (0 bytes)");
-  if (endsWithNoCase(path, ".pcd")) return cloud_file_detail::readPcd(path, bytes, limits);
-  if (endsWithNoCase(path, ".ply")) return cloud_file_detail::readPly(path, bytes, limits);
-  if (endsWithNoCase(path, ".bin")) return cloud_file_detail::readKittiBin(path, bytes, limits);
-  throw CloudFileError(path, "unknown extension (expected .pcd, .ply or KITTI .bin)");
+  if (st.st_size == 0) throw CloudFileError(path, "is empty (0 bytes)");
+  return read(path, static_cast<std::uint64_t>(st.st_size), limits);
 }
 
 }  // namespace me

@@ -18,11 +18,11 @@ namespace me {
 
 void ScanColocalizerConfig::validate() const {
   check(max_range_m, GT, 0.0, "max_range_m");
-  check(feature_voxel_size_m, GT, 0.0, "feature_voxel_size_m");
+  check(feature_voxel_size_m, GE, kMinVoxelSizeM, "feature_voxel_size_m");
   check(normal_radius_m, GT, feature_voxel_size_m, "normal_radius_m");
   check(feature_radius_m, GT, normal_radius_m, "feature_radius_m");
   ransac.validate();
-  check(voxel_size_m, GT, 0.0, "voxel_size_m");
+  check(voxel_size_m, GE, kMinVoxelSizeM, "voxel_size_m");
   check(gicp_max_correspondence_m, GT, 0.0, "gicp_max_correspondence_m");
   check(gicp_iterations, GT, 0, "gicp_iterations");
   check(gicp_translation_epsilon_m, GT, 0.0, "gicp_translation_epsilon_m");

@@ -3,19 +3,16 @@
 //              [--max-range 60] [--voxel 0.4] [--feature-voxel 1.0]
 // Prints the 4 x 4 T_target_source (p_target = T · p_source), the fitness (mean squared inlier
 // distance [m^2]), the inlier fraction and the time. Exit 0 when aligned, 1 when the alignment
-// is refused (the reason is printed), 2 on bad input. `.bin` is KITTI (float32 x, y, z, i).
+// is refused (the reason is printed) or a scan file cannot be read, 2 on a bad command line.
+// `.bin` is KITTI (float32 x, y, z, i).
+#include "marsupial_explorer/common/cloud_file.h"
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/handoff/scan_colocalizer.h"
 
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
-#include <pcl/point_types.h>
-
 #include <boost/program_options.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -24,45 +21,14 @@ namespace po = boost::program_options;
 
 namespace {
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::vector<me::Vec3f> loadKittiBin(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  const std::streamsize bytes = in.tellg();
-  if (bytes % 16 != 0) {
-    throw std::runtime_error("'" + path + "' is not KITTI .bin: " + std::to_string(bytes) +
-                             " bytes is not a multiple of 16 (float32 x, y, z, intensity)");
-  }
-  in.seekg(0);
-  std::vector<float> data(static_cast<std::size_t>(bytes / 4));
-  in.read(reinterpret_cast<char*>(data.data()), bytes);
-  std::vector<me::Vec3f> pts;
-  pts.reserve(data.size() / 4);
-  for (std::size_t i = 0; i + 3 < data.size(); i += 4)
-    pts.emplace_back(data[i], data[i + 1], data[i + 2]);
-  return pts;
-}
-
+/// The usable points of a scan file (common/cloud_file.h: .pcd, .ply or KITTI .bin).
 std::vector<me::Vec3f> loadScan(const std::string& path) {
-  if (endsWith(path, ".bin")) return loadKittiBin(path);
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  int rc = -1;
-  if (endsWith(path, ".pcd")) {
-    rc = pcl::io::loadPCDFile(path, cloud);
-  } else if (endsWith(path, ".ply")) {
-    rc = pcl::io::loadPLYFile(path, cloud);
-  } else {
-    throw std::runtime_error("'" + path + "': unknown extension (expected .pcd, .ply or .bin)");
+  me::CloudFile f = me::loadCloudFile(path);
+  if (f.dropped() > 0) {
+    std::cout << path << ": " << f.dropped_nonfinite << " non-finite and "
+              << f.dropped_out_of_bounds << " out-of-bounds points dropped\n";
   }
-  if (rc < 0) throw std::runtime_error("cannot read '" + path + "'");
-  std::vector<me::Vec3f> pts;
-  pts.reserve(cloud.size());
-  for (const auto& p : cloud.points) pts.emplace_back(p.x, p.y, p.z);
-  return pts;
+  return std::move(f.points);
 }
 
 me::Transform parseInit(const std::string& text) {
@@ -106,7 +72,7 @@ int run(const po::variables_map& vm) {
 int main(int argc, char** argv) {
   po::options_description opts(
       "colocalize: align two LiDAR scans, print T_target_source (4 x 4), fitness and time.\n"
-      "Exit 0 aligned, 1 refused, 2 bad input. Options");
+      "Exit 0 aligned, 1 refused or unreadable scan, 2 bad command line. Options");
   const me::ScanColocalizerConfig d;
   opts.add_options()("help,h", "this help")("source", po::value<std::string>(),
                                             "scan to move: .pcd, .ply or KITTI .bin")(
@@ -114,9 +80,9 @@ int main(int argc, char** argv) {
       "init", po::value<std::string>(),
       "x,y,z,yaw initial guess of T_target_source (skips features)")(
       "max-range", po::value<double>()->default_value(d.max_range_m), "range crop [m]")(
-      "voxel", po::value<double>()->default_value(d.voxel_size_m), "refinement grid [m]")(
+      "voxel", po::value<double>()->default_value(d.voxel_size_m), "refinement grid [m], >= 0.05")(
       "feature-voxel", po::value<double>()->default_value(d.feature_voxel_size_m),
-      "feature grid [m]");
+      "feature grid [m], >= 0.05");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -129,6 +95,9 @@ int main(int argc, char** argv) {
       throw std::runtime_error("--source and --target are required (see --help)");
     }
     return run(vm);
+  } catch (const me::CloudFileError& e) {
+    std::cerr << "colocalize: " << e.what() << std::endl;
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "colocalize: " << e.what() << std::endl;
     return 2;

@@ -11,7 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -21,7 +23,7 @@
 
 namespace {
 
-const char* kUsage = R"(usage: semantic_project --cloud in.pcd|in.bin --image rgb.png|.jpg
+const char* kUsage = R"(usage: semantic_project --cloud in.pcd|in.ply|in.bin --image rgb.png|.jpg
          [--labels ids.png --label-map map.yaml | --model models/x.onnx]
          --camera-info K.yaml --extrinsics T_camera_lidar.yaml [--depth d.png]
          --out out.pcd [--png overlay.png]
@@ -31,7 +33,8 @@ image the semantic traversability T^s = alpha * exp(-theta / alpha) of its pixel
 the pixel, and writes a PCD with fields x y z intensity traversability (float32) label (uint8:
 0 untraversable, 1 undesirable, 2 rough, 3 optimal, 255 none), in the LiDAR frame.
 
-  --cloud        KITTI .bin (float32 x, y, z, intensity) or .pcd (x, y, z [, intensity])
+  --cloud        .pcd or .ply (x, y, z [, intensity]) or KITTI .bin (float32 x, y, z,
+                 intensity); points with a NaN or |coordinate| > 1e6 m are dropped
   --image        the colour image (rgb or bgr file as OpenCV reads it)
   --labels       a mono8/mono16 label image of ids, mapped by --label-map (class: [ids])
   --model        an ONNX network; its description x.yaml (input size, mean, std, channel_classes)
@@ -42,7 +45,7 @@ the pixel, and writes a PCD with fields x y z intensity traversability (float32)
                  rotation: [x, y, z, w] (LiDAR -> camera optical frame)
   --depth        depth aligned to the colour image, 16-bit PNG (see --depth-scale); gives the
                  slope theta and the occlusion test. Without it theta = 0 and nothing is occluded.
-  --depth-scale  metres per depth unit (default 0.001)
+  --depth-scale  metres per depth unit, > 0 (default 0.001)
   --up           x,y,z of "up" (against gravity) in the camera frame
                  (default: the LiDAR's +z, rotated into the camera)
   --out          output PCD
@@ -104,6 +107,15 @@ me::Segmentation segment(const std::map<std::string, std::string>& args, const c
   return seg.segment(ids);
 }
 
+double parseDepthScale(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || !(v > 0.0)) {
+    throw UsageError("--depth-scale '" + s + "' must be a number > 0 (metres per depth unit)");
+  }
+  return v;
+}
+
 me::Vec3d parseUp(const std::string& s) {
   me::Vec3d v;
   if (std::sscanf(s.c_str(), "%lf,%lf,%lf", &v.x(), &v.y(), &v.z()) != 3 || v.norm() < 1e-9) {
@@ -131,7 +143,8 @@ void writeOverlay(const std::string& path, const cv::Mat& rgb, const me::CameraM
 int run(const std::map<std::string, std::string>& args) {
   const me::CameraModel camera(me::loadCameraInfoYaml(args.at("camera-info")));
   const me::Transform T_C_L = me::loadExtrinsicsYaml(args.at("extrinsics"));
-  const std::vector<me::PointXyzi> cloud = me::loadCloud(args.at("cloud"));
+  std::size_t dropped = 0;
+  const std::vector<me::PointXyzi> cloud = me::loadLidarCloud(args.at("cloud"), &dropped);
   cv::Mat rgb = readImage(args.at("image"), cv::IMREAD_COLOR, "image");
   cv::cvtColor(rgb, rgb, cv::COLOR_BGR2RGB);
   if (rgb.cols != camera.width() || rgb.rows != camera.height()) {
@@ -142,7 +155,8 @@ int run(const std::map<std::string, std::string>& args) {
   }
   cv::Mat depth_m;
   if (args.count("depth")) {
-    const double scale = args.count("depth-scale") ? std::stod(args.at("depth-scale")) : 0.001;
+    const double scale =
+        args.count("depth-scale") ? parseDepthScale(args.at("depth-scale")) : 0.001;
     depth_m = me::depthToMeters(readImage(args.at("depth"), cv::IMREAD_UNCHANGED, "depth"), scale);
     if (depth_m.size() != rgb.size()) throw std::runtime_error("depth and image differ in size");
   }
@@ -155,8 +169,10 @@ int run(const std::map<std::string, std::string>& args) {
       fusion.fuse(seg, depth_m, camera, up_C, cloud, T_C_L, me::Transform::Identity(), &out);
   me::saveSemanticPcd(args.at("out"), out);
   if (args.count("png")) writeOverlay(args.at("png"), rgb, camera, T_C_L, cloud, out);
-  std::printf("%zu points: %zu in the image, %zu occluded, %zu without a value, %zu labelled\n",
-              s.points, s.in_image, s.occluded, s.no_value, s.labelled);
+  std::printf(
+      "%zu points (%zu non-finite or out-of-bounds dropped on reading): %zu in the image, %zu "
+      "occluded, %zu without a value, %zu labelled\n",
+      s.points, dropped, s.in_image, s.occluded, s.no_value, s.labelled);
   return 0;
 }
 

@@ -1,13 +1,13 @@
 // terrain_risk: offline elevation map and geometric traversability of a whole cloud file.
-//   terrain_risk --cloud in.pcd|in.ply --config config/ground/elevation.yaml
+//   terrain_risk --cloud in.pcd|in.ply|in.bin --config config/ground/elevation.yaml
 //                [--resolution 0.03] [--extent auto|cx,cy,size] [--band GROUND_Z]
 //                [--set name=value]... --out grid.pcd [--png grid.png]
 // Writes every known cell as a PCD point (x y z slope roughness step risk traversability) and
 // optionally a colour PNG (T^g red → green, grey unknown risk, black no height). No roscore.
+#include "marsupial_explorer/common/cloud_file.h"
 #include "marsupial_explorer/common/colormap.h"
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/scoped_timer.h"
-#include "marsupial_explorer/elevation/cloud_file.h"
 #include "marsupial_explorer/elevation/cloud_map.h"
 
 #define PCL_NO_PRECOMPILE
@@ -86,7 +86,8 @@ int run(const po::variables_map& vm) {
   std::optional<double> band;
   if (vm.count("band")) band = vm["band"].as<double>();
 
-  const auto points = me::loadCloudXyz(vm["cloud"].as<std::string>());
+  const me::CloudFile cloud = me::loadCloudFile(vm["cloud"].as<std::string>());
+  const std::vector<me::Vec3f>& points = cloud.points;
   me::TimingStats timing;
   me::ScopedTimer timer(&timing);
   const me::CloudMap cm = me::buildMapFromCloud(points, params, extent, band);
@@ -130,12 +131,14 @@ int run(const po::variables_map& vm) {
     throw std::runtime_error("cannot write '" + out_path + "'");
   }
   if (vm.count("png")) writePng(grid, vm["png"].as<std::string>());
-  std::cout << "terrain_risk: " << points.size() << " points (" << cm.stats.fused << " fused, "
-            << cm.stats.nonfinite << " non-finite, " << cm.stats.outside_band << " outside band, "
-            << cm.stats.gated << " gated) -> " << grid.geometry.size_x << " x "
-            << grid.geometry.size_y << " cells at " << grid.geometry.resolution_m << " m, "
-            << out.size() << " known, " << known_t << " with T^g, " << traversable
-            << " traversable; " << seconds * 1e3 << " ms; wrote " << out_path << "\n";
+  std::cout << "terrain_risk: " << points.size() << " points (" << cloud.dropped_nonfinite
+            << " non-finite and " << cloud.dropped_out_of_bounds
+            << " beyond 1e6 m dropped on reading; " << cm.stats.fused << " fused, "
+            << cm.stats.outside_band << " outside band, " << cm.stats.gated << " gated) -> "
+            << grid.geometry.size_x << " x " << grid.geometry.size_y << " cells at "
+            << grid.geometry.resolution_m << " m, " << out.size() << " known, " << known_t
+            << " with T^g, " << traversable << " traversable; " << seconds * 1e3 << " ms; wrote "
+            << out_path << "\n";
   return 0;
 }
 
@@ -145,8 +148,8 @@ int main(int argc, char** argv) {
   po::options_description opts(
       "terrain_risk: elevation map, slope / roughness / step, risk R and T^g of a cloud "
       "(paper §III-A)\nOptions");
-  opts.add_options()("help,h", "print this help")("cloud", po::value<std::string>(),
-                                                  "input cloud, .pcd or .ply (map frame, z up)")(
+  opts.add_options()("help,h", "print this help")(
+      "cloud", po::value<std::string>(), "input cloud, .pcd, .ply or KITTI .bin (map frame, z up)")(
       "config", po::value<std::string>(), "YAML parameters (e.g. config/ground/elevation.yaml)")(
       "resolution", po::value<double>(), "cell size [m] (overrides resolution_m)")(
       "extent", po::value<std::string>()->default_value("auto"),

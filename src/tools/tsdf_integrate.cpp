@@ -1,13 +1,12 @@
-// tsdf_integrate: scans (PCD, KITTI .bin, or PointCloud2 in a bag) → traversability TSDF, with
+// tsdf_integrate: scans (PCD, PLY, KITTI .bin, or PointCloud2 in a bag) → traversability TSDF, with
 // timings per scan, memory, optional map / OctoMap files, and an OctoMap insertPointCloud
 // comparison on the same scans (docs/trav_tsdf_node.md). No roscore needed.
+#include "marsupial_explorer/common/cloud_file.h"
 #include "marsupial_explorer/ros/trav_tsdf_node.h"
 #include "marsupial_explorer/tsdf/map_io.h"
 #include "marsupial_explorer/tsdf/tsdf_integrator.h"
 
 #include <octomap/OcTree.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_types.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -65,31 +64,14 @@ struct Scan {
   std::optional<me::Transform> T_W_S;  //!< from the bag's TF; else --poses or the origin
 };
 
-me::TsdfInputCloud readPcd(const std::string& path) {
-  pcl::PointCloud<pcl::PointXYZ> pc;
-  if (pcl::io::loadPCDFile(path, pc) != 0) throw std::runtime_error("cannot read PCD " + path);
+/// A scan file through the shared loader (common/cloud_file.h); unusable points are dropped.
+me::TsdfInputCloud readScanFile(const std::string& path) {
+  me::CloudFile f = me::loadCloudFile(path);
   me::TsdfInputCloud c;
-  c.rows = static_cast<int>(pc.height);
-  c.cols = static_cast<int>(pc.width);
-  c.points.reserve(pc.size());
-  for (const auto& p : pc) c.points.emplace_back(p.x, p.y, p.z);
-  return c;
-}
-
-me::TsdfInputCloud readKittiBin(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
-  if (!f) throw std::runtime_error("cannot open " + path);
-  const std::streamsize bytes = f.tellg();
-  if (bytes % 16 != 0) {
-    throw std::runtime_error(path + ": " + std::to_string(bytes) +
-                             " bytes is not a KITTI scan (float32 x y z intensity per point)");
-  }
-  std::vector<float> v(static_cast<std::size_t>(bytes / 4));
-  f.seekg(0);
-  f.read(reinterpret_cast<char*>(v.data()), bytes);
-  me::TsdfInputCloud c;
-  c.cols = static_cast<int>(v.size() / 4);
-  for (std::size_t i = 0; i + 3 < v.size(); i += 4) c.points.emplace_back(v[i], v[i + 1], v[i + 2]);
+  c.rows = f.rows;
+  c.cols = f.cols;
+  c.points = std::move(f.points);
+  c.nonfinite = f.dropped();
   return c;
 }
 
@@ -195,8 +177,11 @@ std::vector<Scan> loadScans(const Options& o) {
   if (!o.bag.empty()) return readBag(o.bag, o.topic, o.world_frame);
   std::vector<Scan> scans;
   for (const std::string& f : o.scan_files) {
-    const bool bin = f.size() > 4 && f.compare(f.size() - 4, 4, ".bin") == 0;
-    scans.push_back(Scan{f, bin ? readKittiBin(f) : readPcd(f), std::nullopt});
+    scans.push_back(Scan{f, readScanFile(f), std::nullopt});
+    if (scans.back().cloud.nonfinite > 0) {
+      std::printf("%s: %zu non-finite or out-of-bounds points dropped\n", f.c_str(),
+                  scans.back().cloud.nonfinite);
+    }
   }
   return scans;
 }
@@ -251,13 +236,33 @@ SectionClock integrateAll(const Options& o, const std::vector<Scan>& scans,
   return total;
 }
 
-void run(const Options& o) {
+/// A bad command line (exit 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Smallest --voxel: a finer grid is 10^6 voxels per cubic metre of surface band, which no
+/// scan here needs and which runs for minutes to hours.
+constexpr double kMinVoxelM = 0.01;
+
+void checkOptions(const Options& o) {
   if (o.scan_files.empty() == o.bag.empty()) {
-    throw std::runtime_error("give either --scans or --bag (see --help)");
+    throw UsageError("give either --scans or --bag (see --help)");
   }
-  if (!o.bag.empty() && o.topic.empty()) throw std::runtime_error("--bag needs --topic");
-  if (!(o.voxel > 0.0)) throw std::runtime_error("--voxel must be > 0");
-  if (!(o.max_range > 0.0)) throw std::runtime_error("--max-range must be > 0");
+  if (!o.bag.empty() && o.topic.empty()) throw UsageError("--bag needs --topic");
+  if (!(o.voxel > 0.0)) throw UsageError("--voxel must be > 0");
+  if (!(o.voxel >= kMinVoxelM)) {
+    std::ostringstream m;
+    m << "--voxel " << o.voxel << " m is below the limit of " << kMinVoxelM << " m";
+    throw UsageError(m.str());
+  }
+  if (!(o.max_range > 0.0)) throw UsageError("--max-range must be > 0");
+  if (!(o.truncation >= 0.0)) throw UsageError("--truncation must be >= 0");
+  if (o.rows <= 0 || o.cols <= 0) throw UsageError("--rows and --cols must be > 0");
+}
+
+void run(const Options& o) {
+  checkOptions(o);
   const std::vector<Scan> scans = loadScans(o);
   const std::vector<me::Transform> poses = posesOf(o, scans);
   me::Layer layer(me::Layer::Config{o.voxel, 8});
@@ -293,9 +298,10 @@ int main(int argc, char** argv) {
       "Integrates scans into a traversability TSDF and reports timing and memory.\n"
       "Usage: tsdf_integrate (--scans a.pcd b.bin ... | --bag run.bag --topic /points)\n"
       "                      [--poses poses.txt] [--voxel 0.1] [--out map.tsdf]\n"
-      "                      [--octomap map.bt] [--compare-octomap]\nOptions");
+      "                      [--octomap map.bt] [--compare-octomap]\n"
+      "Exit 0 done, 1 unreadable input or failure, 2 bad command line.\nOptions");
   opts.add_options()("help,h", "print this help")("scans", po::value(&o.scan_files)->multitoken(),
-                                                  "PCD files or KITTI .bin scans (sensor frame)")(
+                                                  "PCD, PLY or KITTI .bin scans (sensor frame)")(
       "bag", po::value(&o.bag), "bag with PointCloud2 scans (poses from its /tf, /tf_static)")(
       "topic", po::value(&o.topic), "PointCloud2 topic in --bag")(
       "frame", po::value(&o.world_frame)->default_value(o.world_frame), "world frame for bag TF")(
@@ -321,6 +327,12 @@ int main(int argc, char** argv) {
     }
     o.compare_octomap = vm.count("compare-octomap") > 0;
     run(o);
+  } catch (const po::error& e) {
+    std::cerr << "tsdf_integrate: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "tsdf_integrate: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "tsdf_integrate: " << e.what() << "\n";
     return 1;

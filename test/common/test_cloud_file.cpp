@@ -13,6 +13,8 @@
 #include <fstream>
 #include <limits>
 
+#include <unistd.h>
+
 namespace me {
 namespace {
 
@@ -177,7 +179,11 @@ TEST_F(CloudFileTest, TheReasonSaysWhatIsWrong) {
   has("cloud.xyz", "unknown extension");
   has("no_xyz.pcd", "no float x, y, z fields (FIELDS a b c)");
   has("no_xyz.ply", "no float x, y, z");
-  EXPECT_NE(errorOf("/dev/null").find("not a regular file"), std::string::npos);
+  EXPECT_NE(errorOf("/dev/null").find("unknown extension"), std::string::npos);
+  EXPECT_NE(errorOf(path("missing.xyz")).find("unknown extension"), std::string::npos);
+  unlink(path("zero.bin").c_str());
+  ASSERT_EQ(symlink("/dev/zero", path("zero.bin").c_str()), 0);  // endless: never read
+  EXPECT_NE(errorOf(path("zero.bin")).find("not a regular file"), std::string::npos);
   CloudFileLimits few;
   few.max_points = 3;
   test::writeKittiBin(path("e.bin"), pts_, in_);

@@ -1,6 +1,6 @@
 // Real data: ../shared/data/real/flat_ground_noisy.pcd (a real, flat ground patch) mapped at
 // 0.1 m: every known cell within 3 cm of the median height, slope < 3 degrees on >= 95 %.
-#include "marsupial_explorer/elevation/cloud_file.h"
+#include "marsupial_explorer/common/cloud_file.h"
 #include "marsupial_explorer/elevation/cloud_map.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +12,8 @@ namespace me {
 namespace {
 
 TEST(ElevationRealData, FlatGroundNoisyIsFlat) {
-  const auto points = loadCloudXyz(std::string(ME_SHARED_DATA_DIR) + "/flat_ground_noisy.pcd");
+  const CloudFile cloud = loadCloudFile(std::string(ME_SHARED_DATA_DIR) + "/flat_ground_noisy.pcd");
+  const std::vector<Vec3f>& points = cloud.points;
   ASSERT_EQ(points.size(), 56423u);
   ElevationParams params;
   loadParametersYaml(std::string(ME_SOURCE_DIR) + "/config/ground/elevation.yaml", &params);
@@ -41,11 +42,6 @@ TEST(ElevationRealData, FlatGroundNoisyIsFlat) {
   for (float h : heights) EXPECT_NEAR(h, median, 0.03);
   ASSERT_GT(slope_known, heights.size() / 2);
   EXPECT_GE(double(slope_ok) / slope_known, 0.95) << slope_ok << " of " << slope_known;
-}
-
-TEST(CloudFile, RefusesMissingAndUnknownFiles) {
-  EXPECT_THROW(loadCloudXyz("/nonexistent/cloud.pcd"), std::runtime_error);
-  EXPECT_THROW(loadCloudXyz(std::string(ME_SOURCE_DIR) + "/package.xml"), std::runtime_error);
 }
 
 }  // namespace

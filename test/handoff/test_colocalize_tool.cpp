@@ -1,6 +1,7 @@
 // The offline `colocalize` tool on files this test writes (PCD, PLY, KITTI .bin) from a real
-// Luminar scan: a known transform is printed back, non-overlapping scans exit 1 with the reason,
-// bad input exits 2.
+// Luminar scan: a known transform is printed back, non-overlapping scans and unreadable scan files
+// (every bad file class, within 5 s) exit 1 with the reason, a bad command line exits 2.
+#include "cloud_file_cases.h"
 #include "luminar_scans.h"
 
 #include <gtest/gtest.h>
@@ -119,12 +120,13 @@ TEST_F(ColocalizeTool, RefusesScansThatDoNotOverlap) {
   EXPECT_NE(r.out.find("refused"), std::string::npos) << r.out;
 }
 
-TEST_F(ColocalizeTool, BadInputExitsTwoWithAMessage) {
+TEST_F(ColocalizeTool, AnUnreadableScanExitsOneABadCommandLineTwo) {
   ToolRun r = runTool("--source " + tmpPath("missing.pcd") + " --target " + tmpPath("target.bin"));
-  EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("missing.pcd"), std::string::npos) << r.out;
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("cloud '" + tmpPath("missing.pcd") + "': no such file"), std::string::npos)
+      << r.out;
   r = runTool("--source " + tmpPath("source.pcd") + " --target " + tmpPath("source.xyz"));
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("unknown extension"), std::string::npos) << r.out;
   r = runTool("--source " + tmpPath("source.pcd") + " --target " + tmpPath("target.bin") +
               " --init 1,2,yaw");
@@ -132,7 +134,34 @@ TEST_F(ColocalizeTool, BadInputExitsTwoWithAMessage) {
   EXPECT_NE(r.out.find("--init"), std::string::npos) << r.out;
   r = runTool("--source " + tmpPath("source.pcd"));
   EXPECT_EQ(r.exit_code, 2);
+  r = runTool("--source " + tmpPath("source.pcd") + " --target " + tmpPath("target.bin") +
+              " --feature-voxel 1e-9");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("'feature_voxel_size_m' = 1e-09 must be >= 0.05"), std::string::npos)
+      << r.out;
+  r = runTool("--source " + tmpPath("source.pcd") + " --target " + tmpPath("target.bin") +
+              " --voxel 0.001");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("'voxel_size_m' = 0.001 must be >= 0.05"), std::string::npos) << r.out;
   EXPECT_EQ(runTool("--help").exit_code, 0);
+}
+
+// Each bad cloud file class, as the source and as the target: exit 1 within 5 s with the path in
+// the message (an empty or garbage PCD crashed the tool, a directory hung it).
+TEST_F(ColocalizeTool, EveryBadCloudFileClassExitsOneNamingThePath) {
+  const std::string dir = test::makeTempDir("colocalize_bad");
+  for (const test::BadCloudFile& bad : test::writeBadCloudFiles(dir)) {
+    for (const bool as_source : {true, false}) {
+      const std::string args = as_source
+                                   ? "--source " + bad.path + " --target " + tmpPath("target.bin")
+                                   : "--source " + tmpPath("source.pcd") + " --target " + bad.path;
+      const test::ToolRun r = test::runWithDeadline(std::string(ME_COLOCALIZE_TOOL) + " " + args);
+      EXPECT_EQ(r.exit_code, 1) << bad.kind << " " << bad.path << ": " << r.output;
+      EXPECT_NE(r.output.find("cloud '" + bad.path + "'"), std::string::npos) << r.output;
+      EXPECT_LT(r.seconds, 5.0) << bad.kind << " " << bad.path;
+    }
+  }
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

@@ -100,6 +100,9 @@ TEST(Colocalizer, RefusesTooFewPointsAndCountsNonFinite) {
   bad.voxel_size_m = -1.0;
   EXPECT_THROW(ScanColocalizer{bad}, ConfigError);
   bad = ScanColocalizerConfig{};
+  bad.feature_voxel_size_m = 1e-9;  // would keep every point: refused below kMinVoxelSizeM
+  EXPECT_THROW(ScanColocalizer{bad}, ConfigError);
+  bad = ScanColocalizerConfig{};
   bad.feature_radius_m = bad.normal_radius_m;
   EXPECT_THROW(ScanColocalizer{bad}, ConfigError);
   bad = ScanColocalizerConfig{};

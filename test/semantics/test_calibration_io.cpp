@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace me {
@@ -86,24 +87,25 @@ TEST(CalibrationIo, BothExtrinsicsFormsAgree) {
   EXPECT_NE(e.find("orthonormal"), std::string::npos) << e;
 }
 
-TEST(PointCloudIo, KittiBinAndSemanticPcdRoundTrip) {
+TEST(PointCloudIo, KittiBinInAndSemanticPcdOutReadBack) {
   const std::string bin = ::testing::TempDir() + "/cloud.bin";
-  const float data[8] = {1, 2, 3, 0.5f, -1, -2, -3, 0.25f};
+  const float data[12] = {1, 2, 3, 0.5f, NAN, 0, 0, 1, -1, -2, -3, 0.25f};
   std::ofstream(bin, std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof(data));
-  const auto points = loadCloud(bin);
+  std::size_t dropped = 0;
+  const auto points = loadLidarCloud(bin, &dropped);
   ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(dropped, 1u);
   EXPECT_FLOAT_EQ(points[1].z, -3.f);
   EXPECT_FLOAT_EQ(points[1].intensity, 0.25f);
   std::ofstream(bin, std::ios::binary | std::ios::app).write("xyz", 3);
-  EXPECT_NE(errorOf([&] { loadKittiBin(bin); }).find("multiple of 16"), std::string::npos);
-  EXPECT_NE(errorOf([&] { loadCloud("cloud.ply"); }).find("extension"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadLidarCloud(bin); }).find("multiple of 16"), std::string::npos);
 
   const std::string pcd = ::testing::TempDir() + "/sem.pcd";
   std::vector<SemanticPoint> out(2);
   out[0] = SemanticPoint{1, 2, 3, 4, 0.5f, 3};
   out[1] = SemanticPoint{5, 6, 7, 8, kUnknownF, kNoTerrainClass};
   saveSemanticPcd(pcd, out);
-  const auto back = loadPcd(pcd);  // NaN traversability is not a NaN position: both kept
+  const auto back = loadLidarCloud(pcd);  // NaN traversability is not a NaN position: both kept
   ASSERT_EQ(back.size(), 2u);
   EXPECT_FLOAT_EQ(back[1].x, 5.f);
   EXPECT_FLOAT_EQ(back[1].intensity, 8.f);

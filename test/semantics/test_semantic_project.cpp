@@ -1,5 +1,7 @@
 // semantic_project end to end: a KITTI cloud, a label image + map (and the test ONNX network),
-// ROS camera YAML, quaternion extrinsics and a depth PNG → the output PCD's label and T^s fields.
+// ROS camera YAML, quaternion extrinsics and a depth PNG → the output PCD's label and T^s fields;
+// .ply and .pcd clouds alike; bad cloud files (exit 1) and a bad --depth-scale (exit 2) refused.
+#include "cloud_file_cases.h"
 #include "marsupial_explorer/semantics/point_cloud_io.h"
 
 #include <gtest/gtest.h>
@@ -130,6 +132,56 @@ TEST_F(SemanticProjectTool, HelpAndErrors) {
                     &err),
             1);
   EXPECT_NE(err.find("cam_bad.yaml"), std::string::npos) << err;
+}
+
+TEST_F(SemanticProjectTool, DepthScaleMustBePositive) {
+  std::string err;
+  for (const char* bad : {"-1", "0", "abc", "nan", "1e-3x"}) {
+    EXPECT_EQ(
+        runTool(common() + " --labels " + file("ids.png") + " --label-map " + file("map.yaml") +
+                    " --depth " + file("depth.png") + " --depth-scale " + bad,
+                &err),
+        2)
+        << bad;
+    EXPECT_NE(err.find("--depth-scale '" + std::string(bad) + "' must be a number > 0"),
+              std::string::npos)
+        << err;
+  }
+}
+
+// Each bad cloud file class: exit 1 within 5 s with the path in the message (an empty or garbage
+// PCD crashed the tool, a directory hung it).
+TEST_F(SemanticProjectTool, EveryBadCloudFileClassExitsOneNamingThePath) {
+  const std::string labels = " --labels " + file("ids.png") + " --label-map " + file("map.yaml");
+  for (const test::BadCloudFile& bad : test::writeBadCloudFiles(kDir)) {
+    const test::ToolRun r =
+        test::runWithDeadline(kTool + " --cloud " + bad.path + " --image " + file("rgb.png") +
+                              " --camera-info " + file("cam.yaml") + " --extrinsics " +
+                              file("ext.yaml") + " --out " + file("o.pcd") + labels);
+    EXPECT_EQ(r.exit_code, 1) << bad.kind << " " << bad.path << ": " << r.output;
+    EXPECT_NE(r.output.find("cloud '" + bad.path + "'"), std::string::npos) << r.output;
+    EXPECT_LT(r.seconds, 5.0) << bad.kind << " " << bad.path;
+  }
+}
+
+TEST_F(SemanticProjectTool, PlyAndPcdCloudsAreProjectedAsTheBin) {
+  const std::vector<Vec3f> pts = {{2, 0.5f, 0}, {2, -0.5f, 0}, {5, 0.2f, 0}, {-2, 0, 0}};
+  test::writeAsciiPly(file("cloud.ply"), pts);
+  test::writeBinaryPcd(file("cloud.pcd"), pts, {1, 2, 3, 4});
+  const std::string rest = " --image " + file("rgb.png") + " --camera-info " + file("cam.yaml") +
+                           " --extrinsics " + file("ext.yaml") + " --labels " + file("ids.png") +
+                           " --label-map " + file("map.yaml");
+  ASSERT_EQ(runTool("--cloud " + file("cloud.bin") + " --out " + file("bin.pcd") + rest), 0);
+  const auto ref = readSemanticPcd(file("bin.pcd"));
+  for (const std::string name : {"cloud.ply", "cloud.pcd"}) {
+    ASSERT_EQ(runTool("--cloud " + file(name) + " --out " + file(name + ".out.pcd") + rest), 0);
+    const auto got = readSemanticPcd(file(name + ".out.pcd"));
+    ASSERT_EQ(got.size(), ref.size()) << name;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      EXPECT_EQ(got[i].label, ref[i].label) << name << " " << i;
+      EXPECT_EQ(std::memcmp(got[i].f, ref[i].f, 12), 0) << name << " " << i;  // x y z
+    }
+  }
 }
 
 }  // namespace

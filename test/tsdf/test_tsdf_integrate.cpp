@@ -1,7 +1,9 @@
 // The tsdf_integrate tool: PCD scans of the analytic cylinder world with poses (map checked
 // against the true signed distance, OctoMap comparison line), KITTI .bin scans, the real Luminar
-// recording from a bag, and bad input refused with a message.
+// recording from a bag, PLY scans, and bad arguments (exit 2) and every bad cloud file class
+// (exit 1, within 5 s) refused with a message.
 #include "analytic_world.h"
+#include "cloud_file_cases.h"
 
 #include "marsupial_explorer/tsdf/map_io.h"
 #include "marsupial_explorer/tsdf/map_queries.h"
@@ -117,8 +119,8 @@ TEST(TsdfIntegrateTool, KittiBinScansAtTheOrigin) {
   EXPECT_NE(ok.output.find("tsdf: 1 scans"), std::string::npos) << ok.output;
   std::ofstream(dir + "/bad.bin") << "12345";
   const Result bad = run("--scans " + dir + "/bad.bin");
-  EXPECT_NE(bad.status, 0);
-  EXPECT_NE(bad.output.find("not a KITTI scan"), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("not a multiple of 16"), std::string::npos) << bad.output;
   std::system(("rm -rf " + dir).c_str());
 }
 
@@ -135,15 +137,56 @@ TEST(TsdfIntegrateTool, RealLuminarBag) {
 TEST(TsdfIntegrateTool, BadInputIsRefusedWithAMessage) {
   Result r = run("--scans /nonexistent/a.pcd");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("cannot read PCD /nonexistent/a.pcd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cloud '/nonexistent/a.pcd': no such file"), std::string::npos)
+      << r.output;
   r = run("--scans x.pcd --voxel -1");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--voxel must be > 0"), std::string::npos) << r.output;
+  r = run("--scans x.pcd --voxel 1e-6");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--voxel 1e-06 m is below the limit of 0.01 m"), std::string::npos)
+      << r.output;
   r = run("--bag x.bag");
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--bag needs --topic"), std::string::npos) << r.output;
   r = run("");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(run("--voxel abc").status, 2);
   EXPECT_EQ(run("--help").status, 0);
+}
+
+// Each bad cloud file class: exit 1 within 5 s with the path in the message (an empty or garbage
+// PCD crashed the tool, a directory hung it, a lying header allocated gigabytes).
+TEST(TsdfIntegrateTool, EveryBadCloudFileClassExitsOneNamingThePath) {
+  const std::string dir = test::makeTempDir("tsdf_integrate_bad");
+  for (const test::BadCloudFile& bad : test::writeBadCloudFiles(dir)) {
+    const test::ToolRun r =
+        test::runWithDeadline(std::string(ME_TSDF_INTEGRATE) + " --scans " + bad.path);
+    EXPECT_EQ(r.exit_code, 1) << bad.kind << " " << bad.path << ": " << r.output;
+    EXPECT_NE(r.output.find("cloud '" + bad.path + "'"), std::string::npos) << r.output;
+    EXPECT_LT(r.seconds, 5.0) << bad.kind << " " << bad.path;
+  }
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST(TsdfIntegrateTool, PlyScansAreIntegrated) {
+  const std::string dir = test::makeTempDir("tsdf_integrate_ply");
+  test::CylinderOnPlane world;
+  test::LidarModel lidar;
+  lidar.rows = 16;
+  lidar.cols = 256;
+  std::vector<Vec3f> pts;
+  for (const Vec3f& p : test::simulateScan(world, makeTransformXyzYaw(0, 0, 1.0, 0), lidar)) {
+    if (p.allFinite()) pts.push_back(p);
+  }
+  test::writeAsciiPly(dir + "/scan.ply", pts);
+  const Result r = run("--scans " + dir + "/scan.ply --voxel 0.2 --rows 16 --cols 256");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(
+      r.output.find("scan 0 (" + dir + "/scan.ply): " + std::to_string(pts.size()) + " points"),
+      std::string::npos)
+      << r.output;
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

@@ -16,15 +16,19 @@
 namespace me {
 
 struct ScanColocalizerConfig {
+  /// Smallest grid leaf [m]: a finer one keeps nearly every point of a LiDAR scan (and PCL's
+  /// voxel grid gives up below ~1e-4 m of a 100 m scan), so features or GICP run for minutes.
+  static constexpr double kMinVoxelSizeM = 0.05;
+
   double max_range_m = 45.0;  //!< points farther from the frame origin are ignored [m]
   // Feature stage (initial alignment).
-  double feature_voxel_size_m = 1.0;  //!< leaf of the feature grid [m]
+  double feature_voxel_size_m = 1.0;  //!< leaf of the feature grid [m], >= kMinVoxelSizeM
   double normal_radius_m = 2.0;       //!< normal estimation radius on the feature grid [m]
   double feature_radius_m = 3.5;      //!< FPFH radius [m]
   bool mutual_matches = true;         //!< keep a feature match only if it is mutual
   CorrespondenceRansacConfig ransac;  //!< initial alignment from the feature matches
   // Refinement and acceptance.
-  double voxel_size_m = 0.4;                 //!< leaf of the refinement grid [m]
+  double voxel_size_m = 0.4;                 //!< refinement grid leaf [m], >= kMinVoxelSizeM
   double gicp_max_correspondence_m = 1.0;    //!< GICP correspondence distance [m]
   int gicp_iterations = 30;                  //!< GICP outer iterations
   double gicp_translation_epsilon_m = 1e-4;  //!< GICP stops when a step moves less [m] ...
