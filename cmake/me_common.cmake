@@ -34,6 +34,6 @@ endif()
 
 me_add_benchmark(bench_polygon_raster bench/bench_polygon_raster.cpp LIBS me_common)
 
-install(TARGETS me_common me_cloud_io
+install(TARGETS me_cloud_io me_common
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
