@@ -125,7 +125,11 @@ std::vector<Scan> readBag(const std::string& path, const std::string& topic,
     if (!msg) throw std::runtime_error(topic + " in " + path + " is not sensor_msgs/PointCloud2");
     Scan s;
     s.name = topic + " #" + std::to_string(scans.size());
-    s.cloud = me::tsdfCloudFromMsg(*msg, false);
+    try {
+      s.cloud = me::tsdfCloudFromMsg(*msg, false);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(s.name + " in " + path + " is malformed: " + e.what());
+    }
     if (has_tf) {
       try {
         s.T_W_S = tf2::transformToEigen(
