@@ -57,6 +57,15 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+double parseDepthScale(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || !(v > 0.0)) {
+    throw UsageError("--depth-scale '" + s + "' must be a number > 0 (metres per depth unit)");
+  }
+  return v;
+}
+
 std::map<std::string, std::string> parseArgs(int argc, char** argv) {
   static const std::set<std::string> keys = {
       "cloud",      "image", "labels",      "label-map", "model", "camera-info",
@@ -83,6 +92,7 @@ std::map<std::string, std::string> parseArgs(int argc, char** argv) {
   if (labels && !(args.count("labels") && args.count("label-map"))) {
     throw UsageError("--labels and --label-map go together");
   }
+  if (args.count("depth-scale")) parseDepthScale(args.at("depth-scale"));
   return args;
 }
 
@@ -105,15 +115,6 @@ me::Segmentation segment(const std::map<std::string, std::string>& args, const c
   if (ids.size() != rgb.size()) throw std::runtime_error("label image and image differ in size");
   me::LabelImageSegmenter seg(me::LabelImageSegmenter::loadConfig(args.at("label-map")));
   return seg.segment(ids);
-}
-
-double parseDepthScale(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || !(v > 0.0)) {
-    throw UsageError("--depth-scale '" + s + "' must be a number > 0 (metres per depth unit)");
-  }
-  return v;
 }
 
 me::Vec3d parseUp(const std::string& s) {

@@ -147,6 +147,12 @@ TEST_F(SemanticProjectTool, DepthScaleMustBePositive) {
               std::string::npos)
         << err;
   }
+  // Refused before any file is read.
+  EXPECT_EQ(runTool("--cloud x.bin --image x.png --camera-info x.yaml --extrinsics x.yaml --out "
+                    "o.pcd --model x.onnx --depth-scale -1",
+                    &err),
+            2);
+  EXPECT_NE(err.find("--depth-scale '-1'"), std::string::npos) << err;
 }
 
 // Each bad cloud file class: exit 1 within 5 s with the path in the message (an empty or garbage
