@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include <unistd.h>
 
@@ -201,6 +202,43 @@ TEST_F(CloudFileTest, BytesAfterBinaryPcdDataAreIgnoredAndOneMissingByteIsNot) {
   std::ofstream(path("g.pcd"), std::ios::trunc | std::ios::binary) << s.substr(0, s.size() - 1);
   EXPECT_NE(errorOf(path("g.pcd")).find("95 bytes after its header (truncated)"), std::string::npos)
       << errorOf(path("g.pcd"));
+}
+
+// Seeded byte-level mutations of valid files (bytes overwritten, files cut short): each one
+// loads or is refused with a CloudFileError, never a crash, a hang or another exception.
+TEST_F(CloudFileTest, MutatedFilesLoadOrAreRefused) {
+  test::writeBinaryPcd(path("m.pcd"), pts_, in_);
+  test::writeAsciiPly(path("m.ply"), pts_);
+  std::ofstream(path("ma.pcd")) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                << "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+                                << "1 2 3\n4 5 6\n";
+  std::mt19937 rng(2026);
+  std::size_t loaded = 0, refused = 0;
+  for (const std::string name : {"m.pcd", "m.ply", "ma.pcd"}) {
+    std::ifstream f(path(name), std::ios::binary);
+    const std::string valid((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (int i = 0; i < 300; ++i) {
+      std::string bytes = valid;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < flips; ++k) {
+        const char pool[] = "0123456789 \n-x.#\xff";
+        bytes[rng() % bytes.size()] =
+            rng() % 2 ? static_cast<char>(rng()) : pool[rng() % (sizeof pool - 1)];
+      }
+      if (rng() % 4 == 0) bytes.resize(rng() % bytes.size());
+      const std::string mutated = path("mut_" + name);
+      std::ofstream(mutated, std::ios::binary | std::ios::trunc) << bytes;
+      try {
+        const CloudFile c = loadCloudFile(mutated);
+        EXPECT_LE(c.points.size(), 1000u);
+        ++loaded;
+      } catch (const CloudFileError&) {
+        ++refused;
+      }
+    }
+  }
+  EXPECT_GT(loaded, 0u);
+  EXPECT_GT(refused, 0u);
 }
 
 }  // namespace

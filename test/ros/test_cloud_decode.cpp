@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <limits>
+#include <random>
 
 namespace me {
 namespace {
@@ -155,6 +156,45 @@ TEST(CloudDecode, AnEmptyCloudIsValidAndEmpty) {
   ASSERT_TRUE(c.ok()) << c.error;
   EXPECT_TRUE(c.points.empty());
   EXPECT_EQ(c.nonfinite, 0u);
+}
+
+// Seeded mutations of a valid cloud's shape, fields and data size: each is decoded or refused,
+// never a crash; a decoded one accounts for every point.
+TEST(CloudDecode, MutatedCloudsAreDecodedOrRefused) {
+  std::mt19937 rng(21);
+  const auto pick = [&](std::uint32_t a, std::uint32_t b) { return a + rng() % (b - a + 1); };
+  std::size_t ok = 0, refused = 0;
+  for (int i = 0; i < 2000; ++i) {
+    auto m = makeCloud(kPoints, 2);
+    switch (rng() % 6) {
+      case 0:
+        m.width = pick(0, 10), m.height = pick(0, 4);
+        break;
+      case 1:
+        m.point_step = pick(0, 40);
+        break;
+      case 2:
+        m.row_step = pick(0, 200);
+        break;
+      case 3:
+        m.fields[rng() % m.fields.size()].offset = pick(0, 24);
+        break;
+      case 4:
+        m.fields[rng() % m.fields.size()].datatype = static_cast<std::uint8_t>(pick(0, 9));
+        break;
+      default:
+        m.data.resize(pick(0, 200));
+    }
+    const auto c = decodeCloud(m, {{"intensity", false}, {"ring", false}});
+    if (!c.ok()) {
+      ++refused;
+      continue;
+    }
+    ++ok;
+    EXPECT_EQ(c.points.size() + c.nonfinite, std::size_t(m.width) * m.height);
+  }
+  EXPECT_GT(ok, 0u);
+  EXPECT_GT(refused, 0u);
 }
 
 }  // namespace
