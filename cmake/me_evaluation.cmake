@@ -66,4 +66,5 @@ endif()
 if(CATKIN_ENABLE_TESTING AND TARGET mission_sim_node AND TARGET mission_evaluator_node AND
    TARGET graph_planner_node)
   add_rostest(test/mission/short_mission.test)
+  add_rostest(test/mission/drop_mission.test)
 endif()

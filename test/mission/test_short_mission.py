@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Checks the evaluator's report of the short mission (short_mission.test): the deployment zone
-at the stairs' foot, one accepted handoff of a graph far smaller than the map, the Husky never
-stuck, and the drone exploring the stairwell and gallery beyond the barrier."""
+"""Checks the evaluator's report of a short closed-loop mission (short_mission.test on
+stairs_short, drop_mission.test on drop_cavern): the deployment zone within 2 m of the true
+barrier, one accepted handoff of a graph far smaller than the map, the Husky never stuck and
+never driven over a drop (0 falls), and the drone exploring the region beyond the barrier
+(~min_region_fraction of it; ~combined_gain: both robots together more than the Husky alone)."""
 import json
 import os
 import time
@@ -35,9 +37,12 @@ class ShortMission(unittest.TestCase):
         self.assertTrue(h["accepted"], summary)
         self.assertLessEqual(h["payload_to_map_ratio"], 0.02, summary)
         self.assertFalse(m["ground"]["stuck"], summary)
-        # The drone flies for about two minutes: most of the stairwell and the gallery.
-        self.assertGreaterEqual(c["deployment_region_fraction"], 0.5, summary)
-        self.assertGreater(c["combined_m3"], c["ground_m3"], summary)
+        self.assertEqual(m["ground"]["falls"], 0, summary)
+        # stairs_short: the drone flies for about two minutes, most of the stairwell and gallery.
+        self.assertGreaterEqual(c["deployment_region_fraction"],
+                                rospy.get_param("~min_region_fraction", 0.5), summary)
+        if rospy.get_param("~combined_gain", True):
+            self.assertGreater(c["combined_m3"], c["ground_m3"], summary)
 
 
 if __name__ == "__main__":
