@@ -270,24 +270,21 @@ JsonValue metricsToJson(const MissionSummary& s) {
   j.set("coverage.deployment_region_m3", s.deployment_region_m3);
   j.set("coverage.deployment_region_fraction", s.deployment_region_fraction);
 
+  // Status events as [{time_s after the start, status}].
+  const auto eventList = [&s](const std::vector<StatusRecord>& records) {
+    JsonValue events = JsonValue::array();
+    for (const auto& e : records) {
+      JsonValue ev = JsonValue::object();
+      ev.set("time_s", e.t_s - s.start_s);
+      ev.set("status", e.text);
+      events.push(std::move(ev));
+    }
+    return events;
+  };
   j.set("ground.stuck", s.ground_stuck);
-  JsonValue events = JsonValue::array();
-  for (const auto& e : s.stuck_events) {
-    JsonValue ev = JsonValue::object();
-    ev.set("time_s", e.t_s - s.start_s);
-    ev.set("status", e.text);
-    events.push(std::move(ev));
-  }
-  j.set("ground.stuck_events", std::move(events));
+  j.set("ground.stuck_events", eventList(s.stuck_events));
   j.set("ground.falls", static_cast<double>(s.fall_events.size()));
-  JsonValue falls = JsonValue::array();
-  for (const auto& e : s.fall_events) {
-    JsonValue ev = JsonValue::object();
-    ev.set("time_s", e.t_s - s.start_s);
-    ev.set("status", e.text);
-    falls.push(std::move(ev));
-  }
-  j.set("ground.fall_events", std::move(falls));
+  j.set("ground.fall_events", eventList(s.fall_events));
   j.set("ground.distance_m", s.ground_distance_m);
   j.set("aerial.distance_m", s.aerial_distance_m);
 

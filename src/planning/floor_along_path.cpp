@@ -82,59 +82,102 @@ Vec3d leftOf(const Vec3d& a, const Vec3d& b) {
   return n > 1e-9 ? Vec3d(-d.y() / n, d.x() / n, 0.0) : Vec3d::Zero();
 }
 
-/// The floor's end along `path` offset sideways by `offset` (left > 0), or kNone.
-FloorEnd lineEnd(const Path3d& path, const TerrainMap& terrain, const FloorRuleConfig& c,
-                 double offset, bool rises_end_it) {
-  FloorLine line(c, rises_end_it);
-  FloorEnd none;
-  const auto at = [&](const Vec3d& p) { return terrain.groundHeight(p.x(), p.y(), p.z()); };
-  // The segments, and the footprint's reach past the last node along the last heading.
-  Path3d pts = path;
-  if (path.size() >= 2 && c.reach_ahead_m > 0.0) {
-    const Vec3d d = path.back() - path[path.size() - 2];
-    const double run = d.head<2>().norm();
-    if (run > 1e-9) {
-      pts.push_back(path.back() + Vec3d(d.x(), d.y(), 0.0) * (c.reach_ahead_m / run));
+/// A wheel track: its floor must be observed (gaps as on the centre line) and not lower than the
+/// centre line's floor at the same station by more than the step limit (the footprint would hang
+/// over a ledge beside the path). Rises are not counted: the tracks brush wall feet.
+class TrackLine {
+ public:
+  explicit TrackLine(const FloorRuleConfig& c) : c_(c) {}
+  std::optional<FloorEnd> sample(double s, const std::optional<double>& h,
+                                 const std::optional<double>& centre) {
+    if (!h) {
+      if (!seen_) return std::nullopt;
+      if (!gap_start_) gap_start_ = s;
+      if (s - *gap_start_ > c_.max_gap_m) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
+      return std::nullopt;
     }
+    const double at = gap_start_ ? *gap_start_ : s;
+    seen_ = true;
+    gap_start_.reset();
+    if (centre && *centre - *h > c_.max_step_m) return end(at, FloorEnd::Kind::kDrop);
+    return std::nullopt;
   }
-  double s0 = 0.0;  // path length at the current segment's start
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    if (!pts[k].allFinite()) {
-      none.at_m = s0;
-      none.kind = FloorEnd::Kind::kUnobserved;
-      return none;
-    }
-    if (k == 0) {
-      const Vec3d side = pts.size() > 1 ? leftOf(pts[0], pts[1]) : Vec3d::Zero();
-      if (const auto e = line.sample(0.0, at(pts[0] + side * offset))) return *e;
-      continue;
-    }
-    const Vec3d a = pts[k - 1], b = pts[k];
-    const Vec3d side = leftOf(a, b) * offset;
-    const double len = (b - a).norm();
-    const int pieces = std::max(1, static_cast<int>(std::ceil(len / c.step_m)));
-    for (int i = 1; i <= pieces; ++i) {
-      const double t = static_cast<double>(i) / pieces;
-      if (const auto e = line.sample(s0 + len * t, at(a + (b - a) * t + side))) return *e;
-    }
-    s0 += len;
+  std::optional<FloorEnd> finish() const {
+    if (gap_start_) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
+    return std::nullopt;
   }
-  if (const auto e = line.finish()) return *e;
-  return none;
-}
+
+ private:
+  static FloorEnd end(double at, FloorEnd::Kind kind) {
+    FloorEnd e;
+    e.at_m = at;
+    e.kind = kind;
+    return e;
+  }
+  const FloorRuleConfig& c_;
+  bool seen_ = false;
+  std::optional<double> gap_start_;
+};
 
 }  // namespace
 
 FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
                        const FloorRuleConfig& config) {
   config.validate();
-  FloorEnd first = lineEnd(path, terrain, config, 0.0, true);
-  if (config.track_offset_m > 0.0) {
-    for (const double side : {config.track_offset_m, -config.track_offset_m}) {
-      const FloorEnd e = lineEnd(path, terrain, config, side, false);
-      if (e.at_m < first.at_m) first = e;
+  FloorLine centre(config, true);
+  const bool tracks = config.track_offset_m > 0.0;
+  TrackLine left(config), right(config);
+  const auto at = [&](const Vec3d& p) { return terrain.groundHeight(p.x(), p.y(), p.z()); };
+  // One station: the centre line's floor, then the tracks' against it; the earliest end counts.
+  const auto station = [&](double s, const Vec3d& p, const Vec3d& side) -> std::optional<FloorEnd> {
+    const std::optional<double> hc = at(p);
+    std::optional<FloorEnd> e = centre.sample(s, hc);
+    if (tracks) {
+      for (auto [line, sign] : {std::pair<TrackLine*, double>{&left, 1.0}, {&right, -1.0}}) {
+        const std::optional<FloorEnd> t =
+            line->sample(s, at(p + side * (sign * config.track_offset_m)), hc);
+        if (t && (!e || t->at_m < e->at_m)) e = t;
+      }
+    }
+    return e;
+  };
+  // The segments, and the footprint's reach past the last node along the last heading.
+  Path3d pts = path;
+  if (path.size() >= 2 && config.reach_ahead_m > 0.0) {
+    const Vec3d d = path.back() - path[path.size() - 2];
+    const double run = d.head<2>().norm();
+    if (run > 1e-9) {
+      pts.push_back(path.back() + Vec3d(d.x(), d.y(), 0.0) * (config.reach_ahead_m / run));
     }
   }
+  double s0 = 0.0;  // path length at the current segment's start
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (!pts[k].allFinite()) {
+      FloorEnd bad;
+      bad.at_m = s0;
+      bad.kind = FloorEnd::Kind::kUnobserved;
+      return bad;
+    }
+    if (k == 0) {
+      const Vec3d side = pts.size() > 1 ? leftOf(pts[0], pts[1]) : Vec3d::Zero();
+      if (const auto e = station(0.0, pts[0], side)) return *e;
+      continue;
+    }
+    const Vec3d a = pts[k - 1], b = pts[k];
+    const Vec3d side = leftOf(a, b);
+    const double len = (b - a).norm();
+    const int pieces = std::max(1, static_cast<int>(std::ceil(len / config.step_m)));
+    for (int i = 1; i <= pieces; ++i) {
+      const double t = static_cast<double>(i) / pieces;
+      if (const auto e = station(s0 + len * t, a + (b - a) * t, side)) return *e;
+    }
+    s0 += len;
+  }
+  FloorEnd first;
+  for (const auto& e : {centre.finish(), left.finish(), right.finish()}) {
+    if (e && e->at_m < first.at_m) first = *e;
+  }
+  if (!tracks) first = centre.finish().value_or(FloorEnd{});
   return first;
 }
 

@@ -56,14 +56,15 @@ const char* floorEndKindName(FloorEnd::Kind k);
 
 /// Where the floor under `path` (root first) ends. The floor is terrain.groundHeight (with the
 /// map's gap fill) sampled every step_m along the polyline, continued reach_ahead_m past its last
-/// node along its last heading, on the centre line and on both wheel tracks; the earliest end of
-/// the three lines counts (a rise only on the centre line: the tracks brush wall feet). Unknown
-/// samples before a line's first known one are skipped (the robot stands there, and its LiDAR
-/// does not see the floor around it). After it, a line's floor ends at the start of an unknown
-/// stretch that is longer than max_gap_m, that runs to the line's end, or that is followed by
-/// floor more than max_step_m lower or higher, and where the floor falls (or rises) by more than
-/// max_step_m between samples. Non-finite points end the floor there. Throws ConfigError for a
-/// bad config.
+/// node along its last heading. On the centre line, unknown samples before the first known one
+/// are skipped (the robot stands there, and its LiDAR does not see the floor around it); after
+/// it, the floor ends at the start of an unknown stretch that is longer than max_gap_m, that runs
+/// to the end, or that is followed by floor more than max_step_m lower or higher, and where the
+/// floor falls or rises by more than max_step_m between samples. On each wheel track
+/// (track_offset_m either side) it ends at an unknown stretch as on the centre line, and where the
+/// track's floor lies more than max_step_m below the centre line's at the same station (a ledge
+/// beside the path; a track above it is a wall's foot, not counted). The earliest end counts.
+/// Non-finite points end the floor there. Throws ConfigError for a bad config.
 FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
                        const FloorRuleConfig& config);
 
