@@ -1,10 +1,11 @@
 #include "marsupial_explorer/elevation/elevation_map_io.h"
 
+#include "marsupial_explorer/common/atomic_file.h"
+#include "marsupial_explorer/common/file_read.h"
+
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 namespace me {
@@ -66,40 +67,49 @@ std::string saveElevationMap(const ElevationMap& map, const std::string& path) {
   append(&buf, grid.variance.data(), grid.variance.size());
   const std::uint32_t crc = crc32(buf.data(), buf.size());
   append(&buf, &crc, 1);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return "cannot open '" + tmp + "' for writing";
-    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-    if (!out) return "writing '" + tmp + "' failed";
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return "cannot rename to '" + path + "'";
-  return "";
+  return writeFileAtomically(path, buf.data(), buf.size());
 }
 
 std::string loadElevationMap(const std::string& path, ElevationMap* map) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "cannot open '" + path + "'";
-  const std::vector<char> buf((std::istreambuf_iterator<char>(in)),
-                              std::istreambuf_iterator<char>());
-  FileHeader h{};
-  if (buf.size() < sizeof(h) + sizeof(std::uint32_t)) return "file too short";
-  std::memcpy(&h, buf.data(), sizeof(h));
-  if (std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0) return "not an elevation map file";
-  if (h.version != kElevationMapFileVersion) {
-    return "unsupported file version " + std::to_string(h.version);
+  std::vector<std::uint8_t> buf;
+  if (std::string why = readRegularFile(path, kMaxElevationFileBytes, &buf); !why.empty()) {
+    return why;
   }
-  if (h.size_x <= 0 || h.size_y <= 0) return "bad map size in file";
-  const std::size_t cells = static_cast<std::size_t>(h.size_x) * h.size_y;
-  const std::size_t expected = sizeof(h) + 2 * cells * sizeof(float) + sizeof(std::uint32_t);
-  if (buf.size() != expected) return "file size does not match its header (truncated?)";
+  const std::string name = "'" + path + "'";
+  FileHeader h{};
+  if (buf.size() < sizeof(h) + sizeof(std::uint32_t)) {
+    return name + " is too short (" + std::to_string(buf.size()) + " bytes) for an elevation map";
+  }
+  std::memcpy(&h, buf.data(), sizeof(h));
+  if (std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0) {
+    return name + " is not an elevation map file";
+  }
+  if (h.version != kElevationMapFileVersion) {
+    return name + ": unsupported file version " + std::to_string(h.version);
+  }
+  if (h.size_x <= 0 || h.size_y <= 0) return name + ": bad map size in the header";
+  constexpr std::int32_t kMaxOriginCell = 1 << 30;  // gx0 + size_x must not overflow
+  if (std::abs(h.gx0) > kMaxOriginCell || std::abs(h.gy0) > kMaxOriginCell) {
+    return name + ": origin cell out of range in the header";
+  }
+  // Both sizes are below 2^31, so the product fits; compare it with what the file holds before
+  // computing any byte count from it.
+  const std::uint64_t cells = static_cast<std::uint64_t>(h.size_x) * h.size_y;
+  const std::uint64_t body = buf.size() - sizeof(h) - sizeof(std::uint32_t);
+  if (cells > body / (2 * sizeof(float)) || 2 * cells * sizeof(float) != body) {
+    return name + ": the header says " + std::to_string(h.size_x) + " x " +
+           std::to_string(h.size_y) + " cells (" + std::to_string(2 * sizeof(float)) +
+           " bytes each), the file has " + std::to_string(body) + " bytes of cells (truncated?)";
+  }
   std::uint32_t stored = 0;
   std::memcpy(&stored, buf.data() + buf.size() - sizeof(stored), sizeof(stored));
-  if (crc32(buf.data(), buf.size() - sizeof(stored)) != stored) return "checksum mismatch";
-  if (std::abs(h.resolution_m - map->resolution()) > 1e-9 || h.size_x != map->sizeX() ||
+  if (crc32(buf.data(), buf.size() - sizeof(stored)) != stored) {
+    return name + ": checksum mismatch (corrupt file)";
+  }
+  if (!(std::abs(h.resolution_m - map->resolution()) <= 1e-9) || h.size_x != map->sizeX() ||
       h.size_y != map->sizeY()) {
-    return "file map (" + std::to_string(h.size_x) + "x" + std::to_string(h.size_y) + " at " +
-           std::to_string(h.resolution_m) + " m) does not match this map's configuration";
+    return name + ": the file's map (" + std::to_string(h.size_x) + "x" + std::to_string(h.size_y) +
+           " at " + std::to_string(h.resolution_m) + " m) does not match this map's configuration";
   }
   const float* height = reinterpret_cast<const float*>(buf.data() + sizeof(h));
   std::vector<float> values(2 * cells);

@@ -5,8 +5,11 @@
 #include "marsupial_explorer/elevation/elevation_map_io.h"
 #include "marsupial_explorer/elevation/terrain_risk.h"
 
+#include "../common/temp_dir.h"
+
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -241,6 +244,74 @@ TEST(ElevationMapIo, RoundTripsAndRefusesCorruptFiles) {
   EXPECT_NE(loadElevationMap(path, &different).find("does not match"), std::string::npos);
   target.toGrid(&t1);
   EXPECT_EQ(std::memcmp(t0.elevation.data(), t1.elevation.data(), t0.elevation.size() * 4), 0);
+}
+
+bool sameHeights(const ElevationMap& a, const ElevationMap& b) {
+  TraversabilityGrid ga, gb;
+  a.toGrid(&ga);
+  b.toGrid(&gb);
+  return a.originCellX() == b.originCellX() && a.originCellY() == b.originCellY() &&
+         std::memcmp(ga.elevation.data(), gb.elevation.data(), ga.elevation.size() * 4) == 0 &&
+         std::memcmp(ga.variance.data(), gb.variance.data(), ga.variance.size() * 4) == 0;
+}
+
+TEST(ElevationMapIo, AFailedSaveLeavesTheOldFileByteIdenticalAndNoTempFile) {
+  test::TempDir dir;
+  const std::string path = dir.file("map.mem");
+  test::writeText(path, "an older map");
+  ElevationMap map(smallConfig());
+  fillRandom(&map, 2);
+  std::string error;
+  {
+    test::FileSizeLimit full_disk(4096);  // the map is 1200 cells · 8 bytes
+    error = saveElevationMap(map, path);
+  }
+  EXPECT_NE(error.find("failed"), std::string::npos) << error;
+  EXPECT_EQ(test::readText(path), "an older map");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"map.mem"});
+}
+
+TEST(ElevationMapIo, SaveRefusesAnEmptyPathAndADirectory) {
+  test::TempDir dir;
+  ElevationMap map(smallConfig());
+  EXPECT_EQ(saveElevationMap(map, ""), "empty output path");
+  EXPECT_NE(saveElevationMap(map, dir.path()).find("is a directory"), std::string::npos);
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// Every class of bad file is refused quickly with a clear reason; the current map stays.
+TEST(ElevationMapIo, BadFilesAreRefusedQuicklyAndTheMapStays) {
+  test::TempDir dir;
+  ElevationMap map(smallConfig());
+  fillRandom(&map, 4);
+  const std::string good_path = dir.file("good.mem");
+  ASSERT_EQ(saveElevationMap(map, good_path), "");
+  const std::string good = test::readText(good_path);
+  ElevationMap target(smallConfig());
+  fillRandom(&target, 9);
+  const ElevationMap before = target;
+  auto expectRefused = [&](const std::string& path, const std::string& why) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string error = loadElevationMap(path, &target);
+    EXPECT_NE(error.find(why), std::string::npos) << path << ": " << error;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+    EXPECT_TRUE(sameHeights(target, before)) << path;
+  };
+  expectRefused("/dev/zero", "not a regular file");
+  expectRefused(dir.path(), "is a directory");
+  test::writeText(dir.file("empty"), "");
+  expectRefused(dir.file("empty"), "too short");
+  test::writeText(dir.file("truncated"), good.substr(0, good.size() / 2));
+  expectRefused(dir.file("truncated"), "truncated");
+  std::string lying = good;  // size_x (offset 24) far beyond the file
+  const std::int32_t huge = 1 << 30;
+  std::memcpy(&lying[24], &huge, sizeof(huge));
+  test::writeText(dir.file("lying"), lying);
+  expectRefused(dir.file("lying"), "the header says 1073741824 x 30 cells");
+  std::string garbage(9000, '\0');
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<char>(i * 37);
+  test::writeText(dir.file("garbage"), garbage);
+  expectRefused(dir.file("garbage"), "not an elevation map file");
 }
 
 TEST(Crc32, MatchesTheStandardCheckValue) { EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u); }

@@ -12,15 +12,19 @@
 namespace me {
 
 constexpr std::uint32_t kElevationMapFileVersion = 1;
+/// Larger files are refused before reading (a 10 000 × 10 000 map is 800 MB).
+constexpr std::size_t kMaxElevationFileBytes = std::size_t{1} << 30;
 
 /// CRC-32 (IEEE 802.3, reflected, as zlib's crc32).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
 
-/// Writes the map to `path`. Returns an empty string on success, else why not.
+/// Writes the map to `path` atomically (common/atomic_file.h: on failure the old file stays as it
+/// was and no temp file is left). Returns an empty string on success, else why not.
 std::string saveElevationMap(const ElevationMap& map, const std::string& path);
 
 /// Replaces the map's position, heights and variances by the file's (derived layers cleared,
-/// the whole map marked changed). Returns an empty string on success, else why not.
+/// the whole map marked changed). Reads only a regular file of at most kMaxElevationFileBytes.
+/// Returns an empty string on success, else why not (the map then unchanged).
 std::string loadElevationMap(const std::string& path, ElevationMap* map);
 
 }  // namespace me
