@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <unordered_map>
+#include <utility>
 
 namespace me {
 
@@ -64,8 +66,10 @@ ValidationResult checkNodes(const NavigationGraph& g, const HandoffLimits& limit
   return {true, ""};
 }
 
+// Edges between existing nodes, no self loops, valid lengths, each undirected pair once.
 ValidationResult checkEdges(const NavigationGraph& g,
                             const std::unordered_map<NodeId, const GraphNode*>& nodes) {
+  std::set<std::pair<std::uint64_t, std::uint64_t>> pairs;
   for (const auto& e : g.edges) {
     if (!nodes.count(e.from) || !nodes.count(e.to)) {
       return refuse("edge " + std::to_string(e.from.value()) + "-" + std::to_string(e.to.value()) +
@@ -77,6 +81,23 @@ ValidationResult checkEdges(const NavigationGraph& g,
       return refuse("edge " + std::to_string(e.from.value()) + "-" + std::to_string(e.to.value()) +
                     " has an invalid length");
     }
+    const std::uint64_t a = e.from.value(), b = e.to.value();
+    if (!pairs.emplace(std::min(a, b), std::max(a, b)).second) {
+      return refuse("edge " + std::to_string(a) + "-" + std::to_string(b) +
+                    " is a duplicate (the graph is undirected: each pair once)");
+    }
+  }
+  return {true, ""};
+}
+
+// A finite, unit orientation (a zero or non-finite quaternion is no rotation at all).
+ValidationResult checkOrientation(const Quatd& q) {
+  const double norm = q.norm();
+  if (!std::isfinite(norm)) return refuse("deployment orientation is not finite");
+  if (norm < 1e-6) return refuse("deployment orientation is a zero quaternion");
+  if (std::abs(norm - 1.0) > 1e-3) {
+    return refuse("deployment orientation is not a unit quaternion (norm " + std::to_string(norm) +
+                  ")");
   }
   return {true, ""};
 }
@@ -101,7 +122,7 @@ ValidationResult validateHandoff(const HandoffRequest& request, const HandoffLim
     }
   }
   if (!request.deployment.position.allFinite()) return refuse("deployment pose is not finite");
-  return {true, ""};
+  return checkOrientation(request.deployment.orientation);
 }
 
 }  // namespace me

@@ -83,6 +83,30 @@ TEST(HandoffValidation, RefusesEachMalformedKindWithItsReason) {
   EXPECT_NE(reason(r).find("no nodes"), std::string::npos);
 }
 
+TEST(HandoffValidation, RefusesDuplicateEdgesInEitherDirection) {
+  auto r = validRequest();
+  r.graph.edges.push_back({NodeId(101), NodeId(102), 2.0f});  // 101-102 again
+  EXPECT_NE(reason(r).find("edge 101-102 is a duplicate"), std::string::npos) << reason(r);
+  r = validRequest();
+  r.graph.edges.push_back({NodeId(103), NodeId(102), 1.1f});  // 102-103 reversed
+  EXPECT_NE(reason(r).find("edge 103-102 is a duplicate"), std::string::npos) << reason(r);
+  r = validRequest();
+  r.graph.edges.push_back({NodeId(100), NodeId(104), 4.5f});  // a new pair is fine
+  EXPECT_EQ(reason(r), "");
+}
+
+TEST(HandoffValidation, RefusesAZeroNonFiniteOrNonUnitZoneOrientation) {
+  auto r = validRequest();
+  r.deployment.orientation = Quatd(0, 0, 0, 0);
+  EXPECT_NE(reason(r).find("zero quaternion"), std::string::npos) << reason(r);
+  r.deployment.orientation = Quatd(std::nan(""), 0, 0, 1);
+  EXPECT_NE(reason(r).find("orientation is not finite"), std::string::npos) << reason(r);
+  r.deployment.orientation = Quatd(2, 0, 0, 0);
+  EXPECT_NE(reason(r).find("not a unit quaternion"), std::string::npos) << reason(r);
+  r.deployment.orientation = Quatd(Eigen::AngleAxisd(0.7, Vec3d::UnitZ()));
+  EXPECT_EQ(reason(r), "");
+}
+
 TEST(HandoffRegistry, RepeatedIdIsAcknowledgedOnceAndAppliedOnce) {
   int applied = 0;
   HandoffRegistry registry(HandoffLimits{}, [&](const HandoffRequest& r) {

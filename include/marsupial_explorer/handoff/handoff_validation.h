@@ -24,8 +24,9 @@ struct ValidationResult {
 };
 
 /// Checks, in order: level UNIFIED, a known frame (graph and zone), sizes, finite and bounded
-/// coordinates, unique ids, edges between existing nodes (no self loops, valid lengths), at
-/// least one frontier, and that the zone's frontier ids name frontier nodes of the graph.
+/// coordinates, unique ids, edges between existing nodes (no self loops, valid lengths, each
+/// undirected pair once), at least one frontier, that the zone's frontier ids name frontier nodes
+/// of the graph, a finite zone position and a unit zone orientation (|‖q‖ − 1| ≤ 1e-3).
 ValidationResult validateHandoff(const HandoffRequest& request, const HandoffLimits& limits);
 
 }  // namespace me
