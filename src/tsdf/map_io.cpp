@@ -1,10 +1,11 @@
 #include "marsupial_explorer/tsdf/map_io.h"
 
+#include "marsupial_explorer/common/atomic_file.h"
+#include "marsupial_explorer/common/file_read.h"
+
 #include <octomap/OcTree.h>
 
 #include <cstring>
-#include <fstream>
-#include <iterator>
 
 namespace me {
 
@@ -122,17 +123,14 @@ Layer deserializeLayer(const std::vector<std::uint8_t>& in, const std::string& w
 
 void saveLayer(const Layer& layer, const std::string& path) {
   const std::vector<std::uint8_t> bytes = serializeLayer(layer);
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw MapIoError(path + ": cannot open for writing");
-  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw MapIoError(path + ": write failed");
+  const std::string error = writeFileAtomically(path, bytes.data(), bytes.size());
+  if (!error.empty()) throw MapIoError("TSDF map not saved: " + error);
 }
 
 void loadLayer(const std::string& path, Layer* layer) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw MapIoError(path + ": cannot open for reading");
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                                        std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  const std::string error = readRegularFile(path, kMaxTsdfFileBytes, &bytes);
+  if (!error.empty()) throw MapIoError(error);
   Layer loaded = deserializeLayer(bytes, path);
   *layer = std::move(loaded);
 }
@@ -156,7 +154,10 @@ std::size_t exportOctomap(const Layer& layer, const StateConfig& state, const st
     }
   }
   tree.updateInnerOccupancy();
-  if (!tree.writeBinary(path)) throw MapIoError(path + ": cannot write OctoMap .bt");
+  const std::string error = writeFileAtomically(path, [&tree](const std::string& temp) {
+    return tree.writeBinary(temp) ? std::string() : std::string("octomap writeBinary failed");
+  });
+  if (!error.empty()) throw MapIoError("OctoMap .bt not saved: " + error);
   return occupied;
 }
 

@@ -1,4 +1,5 @@
 // Save / load round trips, refusal of corrupt and truncated files, OctoMap export.
+#include "../common/temp_dir.h"
 #include "analytic_world.h"
 
 #include "marsupial_explorer/tsdf/map_io.h"
@@ -8,7 +9,9 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -121,6 +124,84 @@ TEST(MapIo, OctomapExportMatchesOccupancy) {
   EXPECT_GT(checked, 1000u);
   EXPECT_EQ(mismatched, 0u);
   std::remove(path.c_str());
+}
+
+TEST(MapIo, AFailedSaveLeavesTheOldMapByteIdenticalAndNoTempFile) {
+  const Layer layer = mapped();
+  test::TempDir dir;
+  const std::string path = dir.file("map.tsdf");
+  Layer small(Layer::Config{0.2, 8});
+  small.allocateBlock(Vec3i(1, 2, 3)).voxel(0).weight = 1.f;
+  saveLayer(small, path);
+  const std::vector<std::uint8_t> old_bytes = readBytes(path);
+  ASSERT_LT(old_bytes.size(), 20000u);
+  ASSERT_GT(serializeLayer(layer).size(), 100000u);
+  {
+    test::FileSizeLimit full_disk(20000);  // as a nearly full disk
+    try {
+      saveLayer(layer, path);
+      ADD_FAILURE() << "the save past the size limit succeeded";
+    } catch (const MapIoError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    try {
+      exportOctomap(layer, StateConfig{}, dir.file("map.bt"));
+    } catch (const MapIoError&) {  // may fit; either way no temp file may stay
+    }
+  }
+  EXPECT_EQ(readBytes(path), old_bytes);
+  const std::vector<std::string> entries = dir.entries();
+  for (const std::string& e : entries) EXPECT_TRUE(e == "map.tsdf" || e == "map.bt") << e;
+  Layer loaded(Layer::Config{0.1, 8});
+  loadLayer(path, &loaded);
+  EXPECT_TRUE(loaded == small);
+}
+
+TEST(MapIo, SaveRefusesAnEmptyPathAndADirectory) {
+  const Layer layer = mapped();
+  test::TempDir dir;
+  EXPECT_THROW(saveLayer(layer, ""), MapIoError);
+  EXPECT_THROW(saveLayer(layer, dir.path()), MapIoError);
+  EXPECT_THROW(exportOctomap(layer, StateConfig{}, dir.path()), MapIoError);
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// Every class of bad file is refused quickly with a clear reason; the current map stays.
+TEST(MapIo, BadFilesAreRefusedQuicklyAndTheMapStays) {
+  const Layer original = mapped();
+  test::TempDir dir;
+  const std::vector<std::uint8_t> good = serializeLayer(original);
+  Layer target = original;
+  auto expectRefused = [&](const std::string& path, const std::string& why) {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      loadLayer(path, &target);
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const MapIoError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+    EXPECT_TRUE(target == original);
+  };
+  expectRefused("/dev/zero", "not a regular file");
+  expectRefused(dir.path(), "is a directory");
+  const std::string empty = dir.file("empty.tsdf");
+  writeBytes(empty, {});
+  expectRefused(empty, "truncated");
+  const std::string truncated = dir.file("truncated.tsdf");
+  writeBytes(truncated, std::vector<std::uint8_t>(good.begin(), good.begin() + good.size() / 2));
+  expectRefused(truncated, "truncated");
+  std::vector<std::uint8_t> lying = good;  // block count (offset 24) far beyond the file
+  const std::uint64_t huge = std::uint64_t{1} << 60;
+  std::memcpy(lying.data() + 24, &huge, sizeof(huge));
+  const std::string lying_path = dir.file("lying.tsdf");
+  writeBytes(lying_path, lying);
+  expectRefused(lying_path, "header says 1152921504606846976 blocks");
+  std::vector<std::uint8_t> garbage(5000);
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<std::uint8_t>(i * 37);
+  const std::string garbage_path = dir.file("garbage.tsdf");
+  writeBytes(garbage_path, garbage);
+  expectRefused(garbage_path, "bad magic");
 }
 
 }  // namespace

@@ -21,17 +21,24 @@ class MapIoError : public std::runtime_error {
 /// u64 block count, blocks sorted by index (3 × i32 index, N³ × 16-byte voxels), u64 FNV-1a of all
 /// bytes before it.
 constexpr std::uint32_t kTsdfFileVersion = 1;
+/// Larger files are refused before reading: 4 GiB is ~500 k blocks of 8³ voxels, ~260 000 m³ at
+/// 0.1 m, far beyond one mission's map.
+constexpr std::size_t kMaxTsdfFileBytes = std::size_t{4} << 30;
 
 std::vector<std::uint8_t> serializeLayer(const Layer& layer);
 /// Throws MapIoError naming what is wrong (magic, version, size, checksum).
 Layer deserializeLayer(const std::vector<std::uint8_t>& bytes, const std::string& what);
 
-void saveLayer(const Layer& layer, const std::string& path);  //!< throws MapIoError
-/// Replaces *layer only when the whole file is valid; throws MapIoError otherwise.
+/// Writes atomically (common/atomic_file.h): on failure the old file stays as it was and no temp
+/// file is left. Throws MapIoError naming the path and the reason.
+void saveLayer(const Layer& layer, const std::string& path);
+/// Replaces *layer only when the whole file is valid; throws MapIoError otherwise. Reads only a
+/// regular file of at most kMaxTsdfFileBytes (not a directory or a device such as /dev/zero).
 void loadLayer(const std::string& path, Layer* layer);
 
 /// Writes occupied and free voxels into an octomap::OcTree at the voxel size and saves it as .bt.
-/// Returns the number of occupied voxels written. Throws MapIoError.
+/// Returns the number of occupied voxels written. Written atomically as saveLayer. Throws
+/// MapIoError.
 std::size_t exportOctomap(const Layer& layer, const StateConfig& state, const std::string& path);
 
 std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t size);
