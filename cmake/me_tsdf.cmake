@@ -21,6 +21,7 @@ install(TARGETS me_tsdf
 me_add_gtest(test_tsdf
   test/tsdf/test_tsdf_core.cpp
   test/tsdf/test_tsdf_io.cpp
+  test/tsdf/test_tsdf_mirror.cpp
   test/tsdf/test_tsdf_world.cpp
   test/tsdf/test_unknown_clearing.cpp
   LIBS me_tsdf)

@@ -23,5 +23,6 @@ deployment:
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0
 tsdf:
-  voxel_size_m: 0.1            # must match trav_tsdf_node (config/aerial/tsdf.yaml)
+  voxel_size_m: 0.1            # the tsdf_blocks geometry: must match trav_tsdf_node (config/aerial/tsdf.yaml)
   voxels_per_side: 8
+  accept_geometry_change: false  # true: a full map of another voxel/block size replaces the mirror's

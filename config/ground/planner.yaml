@@ -54,5 +54,6 @@ deployment:
   zone_floor_clearance_m: 0.8  # and this far before the floor under the path ends (a pit's rim); 0 = off
   zone_floor_max_gap_m: 1.5    # unknown floor bridged as LiDAR ring gaps when floor at its height follows
 tsdf:
-  voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
+  voxel_size_m: 0.1            # the tsdf_blocks geometry: must match trav_tsdf_node (config/ground/tsdf.yaml)
   voxels_per_side: 8
+  accept_geometry_change: false  # true: a full map of another voxel/block size replaces the mirror's

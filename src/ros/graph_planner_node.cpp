@@ -68,7 +68,7 @@ GraphPlannerNode::GraphPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
   stall_ = std::make_unique<StallMonitor>(stall);
   mode_ = planner_params.planner.mode;
   planner_ = std::make_unique<HierarchicalPlanner>(planner_params.planner);
-  mirror_ = std::make_unique<TsdfMirror>(planner_params.layer);
+  mirror_ = std::make_unique<TsdfMirror>(planner_params.mirror);
   volume_ = std::make_unique<TsdfVolumetricMap>(mirror_->layer(), planner_params.volume);
   if (mode_ == PlannerMode::kGround && config_.handoff_enabled) {
     handoff_ = std::make_unique<HandoffClient>(nh, handoff);
@@ -117,13 +117,14 @@ void GraphPlannerNode::gridCallback(const mmsg::TraversabilityGrid::ConstPtr& ms
 
 void GraphPlannerNode::blocksCallback(const mmsg::VoxelBlockArray::ConstPtr& msg) {
   VoxelBlockArray update;
+  std::vector<Vec3i> written;
   try {
     update = fromMsg(*msg);
     if (update.header.frame_id != config_.map_frame) {
       throw std::invalid_argument("frame '" + update.header.frame_id + "' is not map_frame '" +
                                   config_.map_frame + "'");
     }
-    mirror_->apply(update);
+    written = mirror_->apply(update);
   } catch (const std::exception& e) {
     ++block_updates_dropped_;
     ROS_WARN_THROTTLE(5.0, "tsdf_blocks update dropped (%zu so far): %s", block_updates_dropped_,
@@ -131,14 +132,25 @@ void GraphPlannerNode::blocksCallback(const mmsg::VoxelBlockArray::ConstPtr& msg
     return;
   }
   ++block_updates_;
+  warnOfDroppedValues();
   if (update.full_map) {
     volume_->markAllChanged();
   } else {
-    std::vector<Vec3i> indices;
-    indices.reserve(update.blocks.size());
-    for (const auto& b : update.blocks) indices.push_back(b.index);
-    volume_->markChanged(indices);
+    volume_->markChanged(written);
   }
+}
+
+void GraphPlannerNode::warnOfDroppedValues() {
+  const TsdfMirror::Stats& s = mirror_->stats();
+  const std::uint64_t dropped = s.blocks_dropped + s.voxels_dropped + s.traversability_dropped;
+  if (dropped == values_dropped_warned_) return;
+  values_dropped_warned_ = dropped;
+  ROS_WARN_THROTTLE(5.0,
+                    "tsdf_blocks: dropped so far %lu blocks (index out of range), %lu voxels (NaN "
+                    "distance or negative weight), %lu T^s values (outside [0, 1])",
+                    static_cast<unsigned long>(s.blocks_dropped),
+                    static_cast<unsigned long>(s.voxels_dropped),
+                    static_cast<unsigned long>(s.traversability_dropped));
 }
 
 void GraphPlannerNode::unifiedGraphCallback(const mmsg::NavigationGraph::ConstPtr& msg) {
@@ -351,7 +363,10 @@ void GraphPlannerNode::publishDiagnostics() {
   diagnostic_msgs::DiagnosticStatus s;
   s.name = ros::this_node::getName() + ": planner";
   s.hardware_id = config_.base_frame;
-  const bool drops = grids_dropped_ + block_updates_dropped_ > 0;
+  const TsdfMirror::Stats& mirror = mirror_->stats();
+  const bool drops = grids_dropped_ + block_updates_dropped_ + mirror.blocks_dropped +
+                         mirror.voxels_dropped + mirror.traversability_dropped >
+                     0;
   s.level = drops ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
   s.message = status_;
   auto add = [&s](const std::string& key, const std::string& value) { addValue(&s, key, value); };
@@ -373,6 +388,10 @@ void GraphPlannerNode::publishDiagnostics() {
   add("grids_dropped", std::to_string(grids_dropped_));
   add("block_updates", std::to_string(block_updates_));
   add("block_updates_dropped", std::to_string(block_updates_dropped_));
+  add("geometry_changes_refused", std::to_string(mirror.geometry_changes_refused));
+  add("blocks_dropped", std::to_string(mirror.blocks_dropped));
+  add("voxels_dropped", std::to_string(mirror.voxels_dropped));
+  add("traversability_dropped", std::to_string(mirror.traversability_dropped));
   add("unified_graphs", std::to_string(unified_graphs_));
   if (handoff_) {
     const auto o = handoff_->outcome();

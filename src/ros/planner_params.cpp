@@ -7,7 +7,7 @@ namespace me {
 void GraphPlannerParams::validate() {
   planner.validate();
   volume.validate();
-  layer.validate();
+  mirror.validate();
 }
 
 void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
@@ -103,8 +103,9 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("tsdf/band_above_m", &v.band_above_m)
       .optional("tsdf/revision_cell_m", &v.revision_cell_m)
       .optional("tsdf/surface_search_m", &v.surface_search_m)
-      .optional("tsdf/voxel_size_m", &out->layer.voxel_size_m)
-      .optional("tsdf/voxels_per_side", &out->layer.voxels_per_side);
+      .optional("tsdf/voxel_size_m", &out->mirror.layer.voxel_size_m)
+      .optional("tsdf/voxels_per_side", &out->mirror.layer.voxels_per_side)
+      .optional("tsdf/accept_geometry_change", &out->mirror.accept_geometry_change);
 }
 
 }  // namespace me

@@ -2,9 +2,64 @@
 
 #include "marsupial_explorer/tsdf/map_io.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 
 namespace me {
+
+namespace {
+
+/// Float on the wire against the double of the config (1e-6 m: the float's rounding).
+bool sameVoxelSize(float wire_m, double config_m) {
+  return std::fabs(wire_m - static_cast<float>(config_m)) <= 1e-6f;  // false for NaN
+}
+
+/// The shortest decimal that reads back as `wire_m` (0.2f → 0.2, not 0.200000003).
+double fromWireFloat(float wire_m) {
+  char text[32];
+  for (int digits = 6; digits <= 9; ++digits) {
+    std::snprintf(text, sizeof(text), "%.*g", digits, static_cast<double>(wire_m));
+    const double d = std::strtod(text, nullptr);
+    if (static_cast<float>(d) == wire_m) return d;
+  }
+  return wire_m;
+}
+
+std::string geometryText(double voxel_size_m, long voxels_per_side) {
+  return std::to_string(voxel_size_m) + " m voxels, " + std::to_string(voxels_per_side) +
+         " per block side";
+}
+
+bool inRange(const Vec3i& index, std::int64_t max_index) {
+  return std::abs(static_cast<std::int64_t>(index.x())) <= max_index &&
+         std::abs(static_cast<std::int64_t>(index.y())) <= max_index &&
+         std::abs(static_cast<std::int64_t>(index.z())) <= max_index;
+}
+
+/// Makes out-of-domain voxel values unknown; counts them.
+void sanitize(Block* block, TsdfMirror::Stats* stats) {
+  for (std::size_t i = 0; i < block->voxelCount(); ++i) {
+    TsdfVoxel& v = block->voxel(i);
+    if (!std::isfinite(v.distance) || !std::isfinite(v.weight) || v.weight < 0.f) {
+      v = TsdfVoxel{};
+      ++stats->voxels_dropped;
+      continue;
+    }
+    const bool t_ok =
+        std::isnan(v.traversability) || (v.traversability >= 0.f && v.traversability <= 1.f);
+    const bool tw_ok = std::isfinite(v.traversability_weight) && v.traversability_weight >= 0.f;
+    if (!t_ok || !tw_ok) {
+      v.traversability = kUnknownF;
+      v.traversability_weight = 0.f;
+      ++stats->traversability_dropped;
+    }
+  }
+}
+
+}  // namespace
 
 VoxelBlockArray extractBlocks(Layer* layer, bool full_map, bool clear_changed) {
   VoxelBlockArray out;
@@ -19,37 +74,70 @@ VoxelBlockArray extractBlocks(Layer* layer, bool full_map, bool clear_changed) {
   return out;
 }
 
-void TsdfMirror::apply(const VoxelBlockArray& update) {
-  Layer::Config config = layer_.config();
-  if (update.full_map) {
-    // Keep the exact double when the float on the wire is the same size.
-    if (static_cast<float>(config.voxel_size_m) != update.voxel_size_m) {
-      config.voxel_size_m = update.voxel_size_m;
-    }
-    config.voxels_per_side = static_cast<int>(update.voxels_per_side);
-    try {
-      config.validate();
-    } catch (const std::exception& e) {
-      throw MapIoError(std::string("VoxelBlockArray: ") + e.what());
-    }
-  } else if (std::fabs(update.voxel_size_m - static_cast<float>(config.voxel_size_m)) > 1e-6f ||
-             static_cast<int>(update.voxels_per_side) != config.voxels_per_side) {
-    throw MapIoError("VoxelBlockArray: voxel size " + std::to_string(update.voxel_size_m) + " / " +
-                     std::to_string(update.voxels_per_side) + " per side does not match the map (" +
-                     std::to_string(config.voxel_size_m) + " / " +
-                     std::to_string(config.voxels_per_side) + ")");
+TsdfMirror::TsdfMirror(const Config& config) : config_(config), layer_(config.layer) {
+  config_.validate();
+}
+
+std::int64_t TsdfMirror::maxBlockIndex(int voxels_per_side) {
+  return std::numeric_limits<std::int32_t>::max() / voxels_per_side - 1;
+}
+
+Layer::Config TsdfMirror::geometryOf(const VoxelBlockArray& update) {
+  const Layer::Config& current = layer_.config();
+  if (sameVoxelSize(update.voxel_size_m, current.voxel_size_m) &&
+      static_cast<std::int64_t>(update.voxels_per_side) == current.voxels_per_side) {
+    return current;  // keeps the exact double
   }
+  const std::string asked = geometryText(update.voxel_size_m, update.voxels_per_side);
+  const std::string have = geometryText(current.voxel_size_m, current.voxels_per_side);
+  if (!update.full_map) {
+    throw MapIoError("VoxelBlockArray: " + asked + " does not match the map (" + have + ")");
+  }
+  if (!config_.accept_geometry_change) {
+    ++stats_.geometry_changes_refused;
+    throw MapIoError("VoxelBlockArray: a full map of " + asked + " would change the mirror's " +
+                     have + "; refused (accept_geometry_change is false)");
+  }
+  Layer::Config config = current;
+  config.voxel_size_m = fromWireFloat(update.voxel_size_m);
+  config.voxels_per_side =
+      static_cast<int>(std::min<std::uint32_t>(update.voxels_per_side, 1u << 30));
+  try {
+    config.validate();
+  } catch (const std::exception& e) {
+    throw MapIoError(std::string("VoxelBlockArray: ") + e.what());
+  }
+  return config;
+}
+
+std::vector<Vec3i> TsdfMirror::apply(const VoxelBlockArray& update) {
+  const Layer::Config config = geometryOf(update);
   // Decode everything first, so a malformed block leaves the mirror unchanged.
+  const std::int64_t max_index = maxBlockIndex(config.voxels_per_side);
   Layer staged(config);
-  for (const VoxelBlockData& d : update.blocks) unpackBlock(d.data, &staged.allocateBlock(d.index));
+  Stats counted;
+  std::vector<Vec3i> kept;
+  kept.reserve(update.blocks.size());
+  for (const VoxelBlockData& d : update.blocks) {
+    if (!inRange(d.index, max_index)) {
+      ++counted.blocks_dropped;
+      continue;
+    }
+    Block* block = &staged.allocateBlock(d.index);
+    unpackBlock(d.data, block);
+    sanitize(block, &counted);
+    kept.push_back(d.index);
+  }
   if (update.full_map) {
     layer_ = std::move(staged);
   } else {
-    for (const VoxelBlockData& d : update.blocks) {
-      layer_.allocateBlock(d.index) = *staged.block(d.index);
-    }
+    for (const Vec3i& i : kept) layer_.allocateBlock(i) = *staged.block(i);
   }
+  stats_.blocks_dropped += counted.blocks_dropped;
+  stats_.voxels_dropped += counted.voxels_dropped;
+  stats_.traversability_dropped += counted.traversability_dropped;
   ++updates_;
+  return kept;
 }
 
 }  // namespace me

@@ -95,7 +95,7 @@ class TravTsdf : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     State& s = state();
-    s.mirror = std::make_unique<me::TsdfMirror>(me::Layer::Config{0.1, 8});
+    s.mirror = std::make_unique<me::TsdfMirror>(me::TsdfMirror::Config{me::Layer::Config{0.1, 8}});
     nh_ = std::make_unique<ros::NodeHandle>();
     spinner_ = std::make_unique<ros::AsyncSpinner>(1);
     spinner_->start();
@@ -267,6 +267,18 @@ TEST_F(TravTsdf, ClearLoadAndExportReachTheMirror) {
   const auto refused = call<mmsg::LoadMap>("load_map", bad);
   EXPECT_FALSE(refused.response.success);
   EXPECT_NE(refused.response.message.find("map unchanged"), std::string::npos);
+  // A device (it would read forever) and a directory: refused at once, the service answers.
+  for (const std::string& not_a_file : {std::string("/dev/zero"), state().dir}) {
+    const ros::WallTime t0 = ros::WallTime::now();
+    const auto answer = call<mmsg::LoadMap>("load_map", not_a_file);
+    EXPECT_FALSE(answer.response.success) << not_a_file;
+    EXPECT_NE(answer.response.message.find("not a regular file"), std::string::npos)
+        << answer.response.message;
+    EXPECT_LT((ros::WallTime::now() - t0).toSec(), 2.0) << not_a_file;
+  }
+  const auto to_directory = call<mmsg::SaveMap>("save_map", state().dir);
+  EXPECT_FALSE(to_directory.response.success);
+  EXPECT_NE(to_directory.response.message.find("is a directory"), std::string::npos);
   const auto bt = call<mmsg::SaveMap>("export_octomap", state().dir + "/map.bt");
   ASSERT_TRUE(bt.response.success) << bt.response.message;
   octomap::OcTree tree(state().dir + "/map.bt");

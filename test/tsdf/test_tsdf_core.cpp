@@ -371,7 +371,7 @@ TEST(TsdfMirror, EqualsTheSourceAfterAnySequenceOfUpdates) {
   test::CylinderOnPlane world;
   Layer source(Layer::Config{0.2, 8});
   auto integrator = makeTsdfIntegrator(integratorConfig("projective"), &source);
-  TsdfMirror mirror(source.config());
+  TsdfMirror mirror(TsdfMirror::Config{source.config()});
   test::LidarModel lidar;
   lidar.rows = 16;
   lidar.cols = 256;

@@ -57,6 +57,7 @@ class GraphPlannerNode {
  private:
   void gridCallback(const ::marsupial_explorer::TraversabilityGrid::ConstPtr& msg);
   void blocksCallback(const ::marsupial_explorer::VoxelBlockArray::ConstPtr& msg);
+  void warnOfDroppedValues();  //!< once per change of the mirror's drop counts (throttled)
   void unifiedGraphCallback(const ::marsupial_explorer::NavigationGraph::ConstPtr& msg);
   void planCycle();
   std::optional<PlanarPose> robotPose(const ros::Time& now);
@@ -96,6 +97,7 @@ class GraphPlannerNode {
   std::size_t cycles_ = 0, skipped_no_pose_ = 0, skipped_no_terrain_ = 0, skipped_stale_grid_ = 0,
               skipped_no_map_ = 0, grids_dropped_ = 0, block_updates_ = 0,
               block_updates_dropped_ = 0, unified_graphs_ = 0;
+  std::uint64_t values_dropped_warned_ = 0;  //!< the mirror's drop count at the last warning
   TimingStats cycle_time_;
   PlannerTiming last_timing_;
 };
