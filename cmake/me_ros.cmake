@@ -16,6 +16,10 @@ me_add_gtest(test_ros_conversions test/ros/test_conversions.cpp LIBS me_ros)
 if(TARGET test_ros_conversions)
   me_use_ros(test_ros_conversions)
 endif()
+me_add_gtest(test_ros_diagnostics test/ros/test_diagnostics.cpp LIBS me_ros)
+if(TARGET test_ros_diagnostics)
+  me_use_ros(test_ros_diagnostics)
+endif()
 
 if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_graph_visualizer_ros test/rostest/graph_visualizer.test
