@@ -31,6 +31,12 @@ target_link_libraries(terrain_risk me_elevation ${PCL_LIBRARIES} ${OpenCV_LIBS}
   Boost::program_options)
 target_include_directories(terrain_risk SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 install(TARGETS terrain_risk RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+me_add_gtest(test_terrain_risk_output test/elevation/test_terrain_risk_output.cpp)
+if(TARGET test_terrain_risk_output)
+  add_dependencies(test_terrain_risk_output terrain_risk)
+  target_compile_definitions(test_terrain_risk_output PRIVATE
+    ME_TERRAIN_RISK="$<TARGET_FILE:terrain_risk>")
+endif()
 
 # ROS side: the node class, its conversions and the executable.
 add_library(me_elevation_ros

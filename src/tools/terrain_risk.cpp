@@ -4,6 +4,7 @@
 //                [--set name=value]... --out grid.pcd [--png grid.png]
 // Writes every known cell as a PCD point (x y z slope roughness step risk traversability) and
 // optionally a colour PNG (T^g red → green, grey unknown risk, black no height). No roscore.
+#include "marsupial_explorer/common/atomic_file.h"
 #include "marsupial_explorer/common/colormap.h"
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/common/scoped_timer.h"
@@ -66,7 +67,10 @@ void writePng(const me::TraversabilityGrid& g, const std::string& path) {
                     static_cast<uchar>(255 * c.r));
     }
   }
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write PNG '" + path + "'");
+  const std::string error = me::writeFileAtomically(path, [&img](const std::string& temp) {
+    return cv::imwrite(temp, img) ? std::string() : std::string("cv::imwrite failed");
+  });
+  if (!error.empty()) throw std::runtime_error("PNG not written: " + error);
 }
 
 int run(const po::variables_map& vm) {
@@ -126,9 +130,13 @@ int run(const po::variables_map& vm) {
     std::cerr << "terrain_risk: no cell received a point; nothing to write\n";
     return 1;
   }
-  if (pcl::io::savePCDFileBinary(out_path, out) < 0) {
-    throw std::runtime_error("cannot write '" + out_path + "'");
-  }
+  // PCL's writer throws or returns < 0 on failure; either way the old file stays.
+  const std::string error = me::writeFileAtomically(out_path, [&out](const std::string& temp) {
+    return pcl::io::savePCDFileBinary(temp, out) < 0
+               ? std::string("pcl::io::savePCDFileBinary failed")
+               : std::string();
+  });
+  if (!error.empty()) throw std::runtime_error("PCD not written: " + error);
   if (vm.count("png")) writePng(grid, vm["png"].as<std::string>());
   std::cout << "terrain_risk: " << points.size() << " points (" << cm.stats.fused << " fused, "
             << cm.stats.nonfinite << " non-finite, " << cm.stats.outside_band << " outside band, "

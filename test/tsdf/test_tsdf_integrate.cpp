@@ -9,8 +9,10 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <regex>
@@ -24,8 +26,9 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(ME_TSDF_INTEGRATE) + " " + args + " 2>&1";
+/// `prefix` runs before the tool in the same shell (e.g. a ulimit).
+Result run(const std::string& args, const std::string& prefix = "") {
+  const std::string cmd = prefix + std::string(ME_TSDF_INTEGRATE) + " " + args + " 2>&1";
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -144,6 +147,58 @@ TEST(TsdfIntegrateTool, BadInputIsRefusedWithAMessage) {
   r = run("");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(run("--help").status, 0);
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// --out / --octomap on a nearly full disk (a file size limit of 20 KiB, SIGXFSZ ignored so the
+// write fails with EFBIG as on a full disk): exit 1 naming the path, old files byte-identical, no
+// temp file; an output path that is a directory is refused.
+TEST(TsdfIntegrateTool, AFailedOutputWriteLeavesTheOldFilesAndNoTempFile) {
+  const std::string dir = tempDir();
+  test::CylinderOnPlane world;
+  world.center = Vec2d(4.0, 0.0);
+  test::LidarModel lidar;
+  lidar.rows = 16;
+  lidar.cols = 256;
+  const auto pts = test::simulateScan(world, makeTransformXyzYaw(0, 0, 1.0, 0), lidar);
+  {
+    std::ofstream f(dir + "/000000.bin", std::ios::binary);
+    for (const Vec3f& p : pts) {
+      if (!p.allFinite()) continue;
+      const float v[4] = {p.x(), p.y(), p.z(), 0.5f};
+      f.write(reinterpret_cast<const char*>(v), sizeof(v));
+    }
+  }
+  const std::string scan = "--scans " + dir + "/000000.bin --voxel 0.1 --rows 16 --cols 256";
+  const std::string map = dir + "/map.tsdf", bt = dir + "/map.bt";
+  std::ofstream(map) << "the previous map";
+  Result r = run(scan + " --out " + map, "trap '' XFSZ; ulimit -f 40; exec ");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("TSDF map not saved: writing '" + map + "' failed"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(readAll(map), "the previous map");
+  r = run(scan + " --out " + dir, "");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  // The same scan unlimited: written, and the .bt export replaces an old one.
+  std::ofstream(bt) << "an old octomap";
+  r = run(scan + " --out " + map + " --octomap " + bt);
+  ASSERT_EQ(r.status, 0) << r.output;
+  Layer layer(Layer::Config{0.1, 8});
+  loadLayer(map, &layer);
+  EXPECT_GT(layer.blockCount(), 0u);
+  EXPECT_NE(readAll(bt), "an old octomap");
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"000000.bin", "map.bt", "map.tsdf"}));
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace
