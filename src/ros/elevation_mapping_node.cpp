@@ -190,15 +190,26 @@ bool ElevationMappingNode::clearMap(std_srvs::Trigger::Request&, std_srvs::Trigg
   return true;
 }
 
+// Both services answer every request: an exception (e.g. std::bad_alloc) becomes the reason.
 bool ElevationMappingNode::saveMap(mmsg::SaveMap::Request& req, mmsg::SaveMap::Response& res) {
-  const std::string error = saveElevationMap(*map_, req.path);
+  std::string error;
+  try {
+    error = saveElevationMap(*map_, req.path);
+  } catch (const std::exception& e) {
+    error = std::string("saving '") + req.path + "' failed: " + e.what();
+  }
   res.success = error.empty();
   res.message = error.empty() ? "saved to " + req.path : error;
   return true;
 }
 
 bool ElevationMappingNode::loadMap(mmsg::LoadMap::Request& req, mmsg::LoadMap::Response& res) {
-  const std::string error = loadElevationMap(req.path, map_.get());
+  std::string error;
+  try {
+    error = loadElevationMap(req.path, map_.get());
+  } catch (const std::exception& e) {
+    error = std::string("loading '") + req.path + "' failed: " + e.what();
+  }
   res.success = error.empty();
   res.message = error.empty() ? "loaded " + req.path : "map unchanged: " + error;
   if (res.success) {

@@ -196,6 +196,22 @@ TEST(ElevationMappingNode, ReplaysTheLuminarBagAndServesTheMap) {
   ASSERT_TRUE(ros::service::call("load_map", corrupt));
   EXPECT_FALSE(corrupt.response.success);
   EXPECT_NE(corrupt.response.message.find("unchanged"), std::string::npos);
+  // A device (it would read forever) and a directory: refused at once, the service answers.
+  for (const std::string& not_a_file : {std::string("/dev/zero"), std::string("/tmp")}) {
+    const ros::WallTime t0 = ros::WallTime::now();
+    mmsg::LoadMap refused;
+    refused.request.path = not_a_file;
+    ASSERT_TRUE(ros::service::call("load_map", refused)) << not_a_file;
+    EXPECT_FALSE(refused.response.success);
+    EXPECT_NE(refused.response.message.find("not a regular file"), std::string::npos)
+        << refused.response.message;
+    EXPECT_LT((ros::WallTime::now() - t0).toSec(), 2.0) << not_a_file;
+  }
+  mmsg::SaveMap to_directory;
+  to_directory.request.path = "/tmp";
+  ASSERT_TRUE(ros::service::call("save_map", to_directory));
+  EXPECT_FALSE(to_directory.response.success);
+  EXPECT_NE(to_directory.response.message.find("is a directory"), std::string::npos);
   mmsg::QueryFootprint after = q;
   ASSERT_TRUE(ros::service::call("query_footprint", after));
   EXPECT_FLOAT_EQ(after.response.trav_avg, q.response.trav_avg);
