@@ -27,9 +27,9 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
+Result runTool(const std::string& exe, const std::string& args) {
   Result r;
-  FILE* p = popen((std::string(ME_REPLAY_EVAL) + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = popen((exe + " " + args + " 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[512];
   while (fgets(buf, sizeof buf, p)) r.output += buf;
@@ -37,6 +37,7 @@ Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+Result run(const std::string& args) { return runTool(ME_REPLAY_EVAL, args); }
 
 struct ReplayEval : ::testing::Test {
   fs::path dir = fs::temp_directory_path() / ("me_replay_eval_" + std::to_string(::getpid()));
@@ -65,6 +66,22 @@ TEST_F(ReplayEval, HelpAndBadInput) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("no_such_world"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "r"));
+}
+
+TEST_F(ReplayEval, MakeBagRefusesBadArgumentsWithExit2AndWritesNothing) {
+  const std::string bag = (dir / "run.bag").string();
+  Result r = runTool(ME_MAKE_BAG, "--world stairs_gallery --seed -1 --out " + bag);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed -1 must be >= 0"), std::string::npos) << r.output;
+  r = runTool(ME_MAKE_BAG, "--world stairs_gallery --seed abc --out " + bag);
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = runTool(ME_MAKE_BAG, "--world stairs_gallery --duration 0 --out " + bag);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("'duration'"), std::string::npos) << r.output;
+  r = runTool(ME_MAKE_BAG, "--world stairs_gallery");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--world and --out are required"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bag));
 }
 
 TEST_F(ReplayEval, MakeBagRecordingGivesGroundCoverage) {
