@@ -1,13 +1,15 @@
 // Talks to a running graph_planner_node (ground mode): publishes a corridor TSDF (full map), a
 // traversability grid and the robot's TF; expects a path into the corridor, then, once the grid
 // shows a barrier (T^g = 0 across the corridor), a deployment zone before it and exactly one
-// HandoffGraph call carrying a well-formed unified graph.
+// HandoffGraph call carrying a well-formed unified graph. A foreign full map (another voxel size)
+// on the way is refused and counted, and the real map's next update still applies.
 #include "marsupial_explorer/common/navigation_graph.h"
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/tsdf/layer.h"
 #include "marsupial_explorer/tsdf/tsdf_mirror.h"
 #include "tsdf_corridors.h"
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
 #include <marsupial_explorer/DeploymentZone.h>
@@ -23,6 +25,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <mutex>
 
 namespace me {
@@ -85,6 +88,15 @@ TEST(GraphPlannerNode, PlansThenDeploysBeforeTheBarrierAndHandsOffOnce) {
       };
   auto handoff_srv = nh.advertiseService("/test_aerial/handoff_graph", serve);
 
+  std::map<std::string, std::string> diagnostics;  // the planner's last values
+  auto diagnostics_sub =
+      nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5, [&](const auto& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& status : m->status) {
+          if (status.name.find(": planner") == std::string::npos) continue;
+          for (const auto& kv : status.values) diagnostics[kv.key] = kv.value;
+        }
+      });
   auto blocks_pub = nh.advertise<mmsg::VoxelBlockArray>("tsdf_blocks", 1, true);
   auto grid_pub = nh.advertise<mmsg::TraversabilityGrid>("traversability_grid", 1, true);
   Layer layer = world(false).layer();
@@ -122,6 +134,26 @@ TEST(GraphPlannerNode, PlansThenDeploysBeforeTheBarrierAndHandsOffOnce) {
     EXPECT_FALSE(zone.has_value());
     EXPECT_TRUE(handoffs.empty());
   }
+
+  // One foreign full map (0.4 m voxels) is refused, not adopted: a real update after it applies.
+  auto foreign_pub = nh.advertise<mmsg::VoxelBlockArray>("tsdf_blocks", 5);
+  ASSERT_TRUE(waitFor([&] { return foreign_pub.getNumSubscribers() > 0; }, 10.0));
+  Layer foreign_layer(Layer::Config{0.4, 8});
+  foreign_layer.allocateBlock(Vec3i(0, 0, 0));
+  VoxelBlockArray foreign = extractBlocks(&foreign_layer, true, false);
+  foreign.header.frame_id = "map";
+  foreign_pub.publish(toMsg(foreign));
+  ros::WallDuration(0.5).sleep();
+  foreign_pub.publish(toMsg(blocks));  // the real source again
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return diagnostics["geometry_changes_refused"] == "1" &&
+               diagnostics["block_updates"] == "2";
+      },
+      10.0))
+      << "geometry_changes_refused '" << diagnostics["geometry_changes_refused"]
+      << "', block_updates '" << diagnostics["block_updates"] << "'";
 
   barrier = true;
   ASSERT_TRUE(waitFor(
