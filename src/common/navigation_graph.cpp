@@ -1,6 +1,7 @@
 #include "marsupial_explorer/common/navigation_graph.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <unordered_set>
 
@@ -33,7 +34,9 @@ GraphSummary summarizeGraph(const NavigationGraph& graph) {
     if (!n.position.allFinite() || !std::isfinite(n.yaw)) ++s.non_finite_nodes;
     if (n.is_frontier) ++s.frontiers;
   }
+  std::set<std::pair<std::uint64_t, std::uint64_t>> pairs;
   for (const auto& e : graph.edges) {
+    if (!pairs.insert(undirectedEdgeKey(e.from, e.to)).second) ++s.duplicate_edges;
     if (!ids.count(e.from) || !ids.count(e.to)) ++s.dangling_edges;
     if (e.from == e.to) ++s.self_loops;
     if (!std::isfinite(e.length_m) || e.length_m < 0.0f) ++s.bad_lengths;
@@ -54,6 +57,7 @@ std::string GraphSummary::describe(GraphLevel level) const {
     if (dangling_edges) os << " " << dangling_edges << " dangling edges";
     if (self_loops) os << " " << self_loops << " self loops";
     if (bad_lengths) os << " " << bad_lengths << " bad edge lengths";
+    if (duplicate_edges) os << " " << duplicate_edges << " duplicate edges";
   }
   return os.str();
 }

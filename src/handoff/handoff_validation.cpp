@@ -81,9 +81,8 @@ ValidationResult checkEdges(const NavigationGraph& g,
       return refuse("edge " + std::to_string(e.from.value()) + "-" + std::to_string(e.to.value()) +
                     " has an invalid length");
     }
-    const std::uint64_t a = e.from.value(), b = e.to.value();
-    if (!pairs.emplace(std::min(a, b), std::max(a, b)).second) {
-      return refuse("edge " + std::to_string(a) + "-" + std::to_string(b) +
+    if (!pairs.insert(undirectedEdgeKey(e.from, e.to)).second) {
+      return refuse("edge " + std::to_string(e.from.value()) + "-" + std::to_string(e.to.value()) +
                     " is a duplicate (the graph is undirected: each pair once)");
     }
   }

@@ -1,6 +1,7 @@
 #include "marsupial_explorer/planning/unified_graph.h"
 
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -18,6 +19,14 @@ NavigationGraph buildUnifiedGraph(const EvaluatedPath& path, const GlobalGraph& 
   auto add = [&](const GraphNode& n) {
     if (ids.insert(n.id).second) g.nodes.push_back(n);
   };
+  // The path's nodes may also be global nodes: each undirected pair once (the first kept), as
+  // validateHandoff requires.
+  std::set<std::pair<std::uint64_t, std::uint64_t>> pairs;
+  auto link = [&](NodeId a, NodeId b, double length_m) {
+    if (pairs.insert(undirectedEdgeKey(a, b)).second) {
+      g.edges.push_back({a, b, static_cast<float>(length_m)});
+    }
+  };
   for (std::size_t k = 0; k < path.node_ids.size(); ++k) {
     GraphNode n;
     n.id = path.node_ids[k];
@@ -27,15 +36,14 @@ NavigationGraph buildUnifiedGraph(const EvaluatedPath& path, const GlobalGraph& 
     n.is_frontier = k < path.is_frontier.size() && path.is_frontier[k];
     add(n);
     if (k > 0) {
-      g.edges.push_back({path.node_ids[k - 1], path.node_ids[k],
-                         static_cast<float>((path.positions[k] - path.positions[k - 1]).norm())});
+      link(path.node_ids[k - 1], path.node_ids[k],
+           (path.positions[k] - path.positions[k - 1]).norm());
     }
   }
   const IndexedGraph global_graph = global.graph();
   for (const auto& n : global_graph.nodes) add(n);
   for (const auto& e : global_graph.graph.edges()) {
-    g.edges.push_back(
-        {global_graph.nodes[e.a].id, global_graph.nodes[e.b].id, static_cast<float>(e.weight)});
+    link(global_graph.nodes[e.a].id, global_graph.nodes[e.b].id, e.weight);
   }
   // Join the path's root to the nearest trajectory node so the whole graph is connected.
   const auto& traj = global.trajectory();
@@ -48,7 +56,7 @@ NavigationGraph buildUnifiedGraph(const EvaluatedPath& path, const GlobalGraph& 
       nearest = &t;
     }
   }
-  if (nearest) g.edges.push_back({path.node_ids.front(), nearest->id, static_cast<float>(best)});
+  if (nearest) link(path.node_ids.front(), nearest->id, best);
   return g;
 }
 

@@ -38,14 +38,18 @@ TEST(GraphSummary, FindsEachFault) {
   g.edges.push_back({NodeId(100), NodeId(555), 1.0f});   // dangling
   g.edges.push_back({NodeId(101), NodeId(101), 0.0f});   // self loop
   g.edges.push_back({NodeId(100), NodeId(102), -1.0f});  // bad length
+  g.edges.push_back({NodeId(102), NodeId(101), 1.0f});   // 101-102 again, reversed
   const auto s = summarizeGraph(g);
   EXPECT_EQ(s.duplicate_ids, 1u);
   EXPECT_EQ(s.non_finite_nodes, 1u);
   EXPECT_EQ(s.dangling_edges, 1u);
   EXPECT_EQ(s.self_loops, 1u);
   EXPECT_EQ(s.bad_lengths, 1u);
+  EXPECT_EQ(s.duplicate_edges, 1u);
   EXPECT_FALSE(s.wellFormed());
   EXPECT_NE(s.describe(GraphLevel::kLocal).find("1 dangling edges"), std::string::npos);
+  EXPECT_NE(s.describe(GraphLevel::kLocal).find("1 duplicate edges"), std::string::npos);
+  EXPECT_EQ(undirectedEdgeKey(NodeId(7), NodeId(3)), undirectedEdgeKey(NodeId(3), NodeId(7)));
 }
 
 TEST(TraversabilityGrid, ValidateReportsLayerMismatch) {

@@ -112,6 +112,24 @@ TEST(UnifiedGraph, IsWellFormedConnectedAndHoldsPathAndGlobalFrontiers) {
   EXPECT_GT(s.frontiers, r.deployment->frontier_ids.size());  // global ones too
 }
 
+TEST(UnifiedGraph, APairInBothThePathAndTheGlobalGraphIsOneEdge) {
+  GlobalGraph global(GlobalGraphConfig{});
+  std::uint64_t next = 1;
+  for (int x = 0; x <= 3; ++x) global.addRobotPosition(Vec3d(x, 0, 0), &next);
+  ASSERT_GE(global.trajectory().size(), 3u);
+  const auto& t = global.trajectory();
+  EvaluatedPath path;  // back along the trajectory: its edges are the global graph's too
+  for (std::size_t k : {std::size_t{2}, std::size_t{1}, std::size_t{0}}) {
+    path.node_ids.push_back(t[k].id);
+    path.positions.push_back(t[k].position);
+  }
+  const NavigationGraph g = buildUnifiedGraph(path, global, Header{"map", 1});
+  const GraphSummary s = summarizeGraph(g);
+  EXPECT_EQ(s.duplicate_edges, 0u) << s.describe(g.level);
+  EXPECT_TRUE(s.wellFormed()) << s.describe(g.level);
+  EXPECT_TRUE(connected(g));
+}
+
 TEST(GlobalGraph, SeedFromAUnifiedGraphKeepsItsReachableFrontiers) {
   NavigationGraph unified;
   unified.level = GraphLevel::kUnified;

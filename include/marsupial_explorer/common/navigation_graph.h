@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace me {
@@ -84,16 +85,23 @@ struct GraphSummary {
   std::size_t non_finite_nodes = 0;  //!< position or yaw not finite
   std::size_t dangling_edges = 0;    //!< an end id names no node
   std::size_t self_loops = 0;
-  std::size_t bad_lengths = 0;  //!< negative or non-finite length
+  std::size_t bad_lengths = 0;      //!< negative or non-finite length
+  std::size_t duplicate_edges = 0;  //!< edges whose undirected pair an earlier edge already has
   bool wellFormed() const {
     return duplicate_ids == 0 && non_finite_nodes == 0 && dangling_edges == 0 && self_loops == 0 &&
-           bad_lengths == 0;
+           bad_lengths == 0 && duplicate_edges == 0;
   }
   /// One line, e.g. "level UNIFIED: 12 nodes (3 frontiers), 11 edges, well formed".
   std::string describe(GraphLevel level) const;
 };
 
-/// Counts nodes, edges and structural faults in O(nodes + edges).
+/// The key of an undirected edge: the same for a-b and b-a.
+inline std::pair<std::uint64_t, std::uint64_t> undirectedEdgeKey(NodeId a, NodeId b) {
+  const std::uint64_t x = a.value(), y = b.value();
+  return x < y ? std::make_pair(x, y) : std::make_pair(y, x);
+}
+
+/// Counts nodes, edges and structural faults in O(nodes + edges · log edges).
 GraphSummary summarizeGraph(const NavigationGraph& graph);
 
 }  // namespace me
