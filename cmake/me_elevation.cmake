@@ -36,6 +36,12 @@ if(TARGET test_terrain_risk_tool)
   target_compile_definitions(test_terrain_risk_tool PRIVATE
     ME_TERRAIN_RISK="$<TARGET_FILE:terrain_risk>")
 endif()
+me_add_gtest(test_terrain_risk_output test/elevation/test_terrain_risk_output.cpp)
+if(TARGET test_terrain_risk_output)
+  add_dependencies(test_terrain_risk_output terrain_risk)
+  target_compile_definitions(test_terrain_risk_output PRIVATE
+    ME_TERRAIN_RISK="$<TARGET_FILE:terrain_risk>")
+endif()
 
 # ROS side: the node class, its conversions and the executable.
 add_library(me_elevation_ros

@@ -61,5 +61,6 @@ floor_rule:                    # the observed-floor rule (docs/graph_planner_nod
   reach_ahead_m: 0.5           # the last node's footprint reaches half the Husky's length ahead
   clearance_m: 0.8             # a node is driven to only with this much observed floor beyond it (half length + 0.2 m gap fill + margin)
 tsdf:
-  voxel_size_m: 0.1            # must match trav_tsdf_node until its first full map arrives
+  voxel_size_m: 0.1            # the tsdf_blocks geometry: must match trav_tsdf_node (config/ground/tsdf.yaml)
   voxels_per_side: 8
+  accept_geometry_change: false  # true: a full map of another voxel/block size replaces the mirror's
