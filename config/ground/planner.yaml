@@ -55,7 +55,7 @@ deployment:
   zone_setback_m: 0.5          # the zone this far before the barrier's node (1.0 put seed 7's zone 1.47 m back)
   zone_max_unknown: 1.0        # 1 = off; 0.3 kept zones off a pit floor but put short_mission's 2.05 m back
 floor_rule:                    # the observed-floor rule (docs/graph_planner_node.md): sent only over observed, continuous floor
-  max_step_m: 0.25             # a fall or rise of the floor larger than this ends it (a ledge, a pit, a platform's side)
+  max_step_m: 0.10             # the Husky climbs 0.10 m: a larger fall or rise of the floor ends it (a ledge, a pit, a step, a platform side)
   max_gap_m: 0.5               # unknown floor between floor at one height read as a ring gap; longer is unobserved
   track_offset_m: 0.3          # the wheel tracks are sampled too, this far either side of the path
   reach_ahead_m: 0.5           # the last node's footprint reaches half the Husky's length ahead

@@ -30,7 +30,7 @@ class FloorOfX : public TerrainMap {
 };
 
 const double kInf = std::numeric_limits<double>::infinity();
-// 0.05 m samples, 0.25 m steps; these floors are level across, so the tracks see what the
+// 0.05 m samples, 0.10 m steps; these floors are level across, so the tracks see what the
 // centre line does. Gaps up to 1.5 m are bridged here (the shipped 0.5 m: BridgesOnlyShortGaps),
 // and the last node's footprint is not reached past (TheLastFootprintReachesAhead).
 FloorRuleConfig ringConfig() {
@@ -85,8 +85,8 @@ TEST(FloorEndAlong, AShortGapBeforeLowerFloorIsAPit) {
 TEST(FloorEndAlong, EndsWhereTheFloorDrops) {
   const FloorOfX ledge([](double x) { return x < 2.02 ? 0.0 : -0.4; });
   EXPECT_NEAR(floorEndAlong(straight(0, 6), ledge, kConfig).at_m, 2.02, kConfig.step_m + 1e-9);
-  // A drop within max_drop_m (a slope down, a small step) does not end it.
-  const FloorOfX step([](double x) { return x < 2.02 ? 0.0 : -0.2; });
+  // A drop within the step limit (a slope down, a step the Husky's wheels take) does not end it.
+  const FloorOfX step([](double x) { return x < 2.02 ? 0.0 : -0.08; });
   EXPECT_EQ(floorEndAlong(straight(0, 6), step, kConfig).at_m, kInf);
 }
 
@@ -114,11 +114,15 @@ TEST(FloorEndAlong, SkipsTheUnseenFloorUnderTheRobot) {
   EXPECT_EQ(floorEndAlong(straight(0, 6), nothing, kConfig).at_m, kInf);
 }
 
-TEST(FloorEndAlong, StairsGoingUpDoNotEndIt) {
+// Stairs going up end the floor at their first riser (0.2 m > the 0.10 m step limit): an observed
+// barrier, as their T^g says too.
+TEST(FloorEndAlong, StairsGoingUpEndItAtTheFirstRiser) {
   const FloorOfX stairs([](double x) {  // 0.2 m rises every 0.27 m from x = 3
     return x < 3.0 ? 0.0 : 0.2 * (1.0 + std::floor((x - 3.0) / 0.27));
   });
-  EXPECT_EQ(floorEndAlong(straight(0, 7), stairs, kConfig).at_m, kInf);
+  const FloorEnd e = floorEndAlong(straight(0, 7), stairs, kConfig);
+  EXPECT_EQ(e.kind, FloorEnd::Kind::kRise);
+  EXPECT_NEAR(e.at_m, 3.0, kConfig.step_m + 1e-9);
 }
 
 TEST(FloorEndAlong, MeasuresAlongABentPath) {

@@ -21,10 +21,10 @@ struct FloorRuleConfig {
   //! same height follows [m], >= 0. Short: within the elevation map's 5 m the rings are closer
   //! than its 0.2 m gap fill reaches, so a longer unseen stretch is a crack or a pit
   double max_gap_m = 0.5;
-  //! the floor's step limit [m], > 0: a fall or a rise of the floor larger than this between
-  //! neighbouring samples ends it (a ledge, a pit's wall, a platform's side; stairs' 0.2 m
-  //! risers do not, their T^g does)
-  double max_step_m = 0.25;
+  //! the floor's step limit [m], > 0: the step the robot climbs (the simulated Husky's 0.10 m);
+  //! a fall or a rise of the floor larger than this between neighbouring samples ends it (a
+  //! ledge, a pit's wall, a step, a platform's side, the first riser of stairs)
+  double max_step_m = 0.10;
   //! half the distance between the wheel tracks [m], >= 0: the floor is also sampled along the
   //! two lines this far left and right of the path (drops and unobserved floor there end it too;
   //! 0 = the centre line only)

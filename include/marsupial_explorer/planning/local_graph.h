@@ -35,7 +35,7 @@ struct LocalGraphConfig {
   //! (it may be a barrier's path, as stairs are), but weighs step_edge_cost times its length in
   //! the searches, so paths go around such steps where they can. floor_step_m is the
   //! observed-floor rule's step limit (HierarchicalPlannerConfig sets it from floor_rule).
-  double floor_step_m = 0.25;
+  double floor_step_m = 0.10;
   double step_edge_cost = 10.0;  //!< >= 1 (1: steps cost nothing extra)
   std::uint32_t seed = 1;        //!< sampling seed (deterministic graphs)
   //! samples snap to a world-fixed lattice of this spacing, so nodes recur across cycles and
