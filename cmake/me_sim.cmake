@@ -11,7 +11,13 @@ add_library(me_sim
   src/sim/robot_model.cpp
   src/sim/top_down_render.cpp
   src/sim/world.cpp
+  src/sim/world_barriers.cpp
   src/sim/world_builder.cpp
+  src/sim/world_features.cpp
+  src/sim/world_generator.cpp
+  src/sim/world_layout.cpp
+  src/sim/world_spec.cpp
+  src/sim/world_truth.cpp
   src/sim/world_yaml.cpp)
 target_link_libraries(me_sim PUBLIC me_common PRIVATE yaml-cpp)
 # The ray caster's inner loop calls across files: let the compiler inline them (LTO) and call
@@ -38,6 +44,12 @@ add_executable(world_render src/tools/world_render.cpp)
 target_link_libraries(world_render me_sim ${OpenCV_LIBS} Boost::program_options)
 target_compile_definitions(world_render PRIVATE ME_WORLDS_DIR="${PROJECT_SOURCE_DIR}/config/worlds")
 
+# Procedural worlds (issue 19): a few seeds of every family against their ground truth.
+me_add_gtest(test_world_generator test/sim/test_world_generator.cpp LIBS me_sim)
+
+add_executable(world_gen src/tools/world_gen.cpp)
+target_link_libraries(world_gen me_sim Boost::program_options)
+
 me_add_benchmark(bench_sim bench/bench_sim.cpp LIBS me_sim)
 if(TARGET bench_sim)
   target_compile_definitions(bench_sim PRIVATE ME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -54,7 +66,7 @@ add_executable(make_bag src/tools/make_bag.cpp)
 target_link_libraries(make_bag me_sim_ros Boost::program_options)
 target_compile_definitions(make_bag PRIVATE ME_WORLDS_DIR="${PROJECT_SOURCE_DIR}/config/worlds")
 me_use_ros(make_bag)
-install(TARGETS make_bag me_sim_ros world_render
+install(TARGETS make_bag me_sim_ros world_gen world_render
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

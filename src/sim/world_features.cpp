@@ -1,0 +1,195 @@
+// WorldLayout's features on the approach: floor patches (water, ice, gravel, sand; partial and
+// full width), narrows (down to 1.6 m), boulders and rubble, and a chamber at a bend.
+//
+// Solids keep every floor within 1 m of the drivable floor (Reachability's deployment depth), so
+// none reads as a place to deploy at: boulders and rubble against a wall protrude at most 0.45 m,
+// free-standing boulders have a radius of at most 0.45 m, and the narrows' blocks reach into the
+// ceiling (no floor on top).
+#include "marsupial_explorer/sim/world_layout.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace me {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+enum Feature { kWaterPartial, kWaterFull, kIce, kNarrows, kBoulders, kRubble, kGravel, kCount };
+
+Vec2d xy(const Vec3d& p) { return p.head<2>(); }
+
+/// A slot's frame: along d, across n (to the left), floor height z.
+struct Frame {
+  Vec3d a, d, n;
+  double length, hw, height;
+  Vec3d at(double s, double lateral, double dz = 0.0) const {
+    return a + s * d + lateral * n + Vec3d(0.0, 0.0, dz);
+  }
+  double headingDeg() const { return std::atan2(d.y(), d.x()) / kDeg; }
+};
+
+std::vector<Vec2d> rect(const Frame& f, double s0, double s1, double l0, double l1) {
+  return {xy(f.at(s0, l0)), xy(f.at(s1, l0)), xy(f.at(s1, l1)), xy(f.at(s0, l1))};
+}
+
+}  // namespace
+
+void WorldLayout::placeFeatures() {
+  // Split long slots so a stretch can hold two features; shuffle; the first features are the
+  // ones every world should have.
+  std::vector<Slot> slots;
+  for (const Slot& s : slots_) {
+    const double len = (s.b - s.a).norm();
+    if (len < 6.0) {
+      slots.push_back(s);
+      continue;
+    }
+    const Vec3d mid = 0.5 * (s.a + s.b), d = (s.b - s.a) / len;
+    slots.push_back({s.a, mid - 0.5 * d, s.half_width_m, s.height_m});
+    slots.push_back({mid + 0.5 * d, s.b, s.half_width_m, s.height_m});
+  }
+  for (std::size_t i = slots.size(); i > 1; --i) {
+    std::swap(slots[i - 1], slots[rng_.integer(0, static_cast<int>(i) - 1)]);
+  }
+  std::vector<int> kinds{kNarrows, rng_.chance(0.5) ? kWaterFull : kWaterPartial, kBoulders,
+                         kRubble};
+  std::vector<int> extra{kIce, kWaterPartial, kGravel, kBoulders};
+  for (std::size_t i = extra.size(); i > 1; --i) {
+    std::swap(extra[i - 1], extra[rng_.integer(0, static_cast<int>(i) - 1)]);
+  }
+  kinds.insert(kinds.end(), extra.begin(), extra.end());
+  for (std::size_t i = 0; i < slots.size() && i < kinds.size(); ++i) addFeature(kinds[i], slots[i]);
+}
+
+void WorldLayout::addFeature(int kind, const Slot& slot) {
+  Frame f;
+  f.a = slot.a;
+  f.length = (slot.b - slot.a).norm();
+  f.d = (slot.b - slot.a) / f.length;
+  f.n = Vec3d(-f.d.y(), f.d.x(), 0.0);
+  f.hw = slot.half_width_m;
+  f.height = slot.height_m;
+  const double z = slot.a.z(), side = rng_.sign();
+  const std::string id = std::to_string(spec_.patches.size() + spec_.rubble.size());
+  auto patch = [&](const std::string& name, Material m, double l0, double l1) {
+    const double len = std::min(f.length, rng_.uniform(1.5, 3.5));
+    const double s0 = rng_.uniform(0.0, f.length - len);
+    spec_.patches.push_back(
+        {name + "_" + id, m, rect(f, s0, s0 + len, l0, l1), z - 0.15, z + 0.15});
+  };
+  const double wall = f.hw + 0.3;  // a full-width patch reaches under the walls
+  switch (kind) {
+    case kWaterPartial:
+      patch("puddle", Material::kWater, side * rng_.uniform(-0.3, 0.3), side * wall);
+      break;
+    case kWaterFull:
+      patch("water", Material::kWater, -wall, wall);
+      break;
+    case kIce:
+      if (rng_.chance(0.5)) {
+        patch("ice", Material::kIce, -wall, wall);
+      } else {
+        patch("ice", Material::kIce, side * rng_.uniform(-0.3, 0.3), side * wall);
+      }
+      break;
+    case kGravel:
+      patch("gravel", rng_.chance(0.5) ? Material::kGravel : Material::kSand, -wall, wall);
+      break;
+    case kNarrows: {
+      const double gap = rng_.uniform(1.6, std::min(2.4, 2.0 * f.hw - 0.8));
+      const double offset = rng_.uniform(-1.0, 1.0) * std::min(0.3, f.hw - 0.5 * gap - 0.3);
+      const double len = std::min(f.length, rng_.uniform(1.2, 2.5));
+      const double s = rng_.uniform(0.5 * len, f.length - 0.5 * len);
+      const double outer = f.hw + 0.6, size_z = f.height + 1.2;
+      for (double sgn : {-1.0, 1.0}) {
+        const double inner = offset + sgn * 0.5 * gap;
+        const double mid = 0.5 * (inner + sgn * outer);
+        WorldSpec::Rubble r;
+        r.shape = WorldSpec::Rubble::Shape::kBox;
+        r.center = f.at(s, mid, 0.5 * size_z - 0.2);
+        r.size_m = Vec3d(len, std::abs(sgn * outer - inner), size_z);
+        r.yaw_deg = f.headingDeg();
+        r.material = Material::kRock;
+        spec_.rubble.push_back(r);
+      }
+      checkpoint("narrows_" + id, f.at(s, offset), true);
+      break;
+    }
+    case kBoulders: {
+      // One against a wall (protruding 0.3-0.45 m), one free-standing where the tunnel is wide.
+      WorldSpec::Rubble r;
+      r.radius_m = rng_.uniform(0.35, 0.6);
+      const double protrusion = rng_.uniform(0.3, 0.45);
+      r.center = f.at(rng_.uniform(0.0, f.length), side * (f.hw + r.radius_m - protrusion),
+                      0.3 * r.radius_m);
+      r.material = rng_.chance(0.5) ? Material::kRubble : Material::kRock;
+      spec_.rubble.push_back(r);
+      const double radius = rng_.uniform(0.25, 0.45), lo = radius + 0.7, hi = f.hw - radius - 1.1;
+      if (hi > lo) {
+        r.radius_m = radius;
+        r.center = f.at(rng_.uniform(0.0, f.length), -side * rng_.uniform(lo, hi), 0.3 * radius);
+        spec_.rubble.push_back(r);
+      }
+      break;
+    }
+    case kRubble: {
+      const int n = rng_.integer(2, 4);
+      double s = rng_.uniform(0.0, std::max(0.0, f.length - 0.8 * n));
+      for (int i = 0; i < n && s < f.length; ++i, s += rng_.uniform(0.6, 1.0)) {
+        WorldSpec::Rubble r;
+        r.shape = WorldSpec::Rubble::Shape::kBox;
+        r.size_m = Vec3d(rng_.uniform(0.25, 0.5), rng_.uniform(0.25, 0.5), rng_.uniform(0.15, 0.4));
+        const double protrusion = rng_.uniform(0.15, 0.3);
+        r.center =
+            f.at(s, side * (f.hw - protrusion + 0.5 * r.size_m.y()), 0.5 * r.size_m.z() - 0.05);
+        r.yaw_deg = f.headingDeg() + rng_.uniform(-25.0, 25.0);
+        spec_.rubble.push_back(r);
+      }
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+void WorldLayout::addApproachChamber(std::size_t i) {
+  const Vec3d v = main_[i];
+  const Vec3d d = (v - main_[i - 1]).normalized(), n(-d.y(), d.x(), 0.0);
+  const double len = rng_.uniform(7.0, 10.0), wide = width_m_ + rng_.uniform(2.0, 5.0);
+  const double height = height_m_ + rng_.uniform(0.3, 1.0);
+  const Footprint f{xy(v - 0.5 * len * d),
+                    xy(v + 0.5 * len * d),
+                    0.5 * wide,
+                    v.z(),
+                    v.z() + height,
+                    {xy(v), xy(main_[i - 1]), xy(main_[i + 1])}};
+  if (!clear(f)) return;
+  reserve(f);
+  const Material floors[] = {Material::kDirt, Material::kGravel, Material::kAsphalt};
+  const Vec3d half(0.5 * len, 0.5 * wide, 0.0);
+  spec_.chambers.push_back({"hall_" + std::to_string(i), v - half, v + half + Vec3d(0, 0, height),
+                            std::atan2(d.y(), d.x()) / kDeg, floors[rng_.integer(0, 2)]});
+  // Free-standing boulders off the route (the tunnel in and the tunnel out).
+  const Vec2d in = xy(main_[i - 1]), out = xy(main_[i + 1]);
+  const double side = rng_.sign();
+  const Vec3d corner = v + side * (0.5 * wide - 1.0) * n;
+  for (int k = 0, placed = 0; k < 8 && placed < 2; ++k) {
+    WorldSpec::Rubble r;
+    r.radius_m = rng_.uniform(0.3, 0.45);
+    const Vec3d c = v + rng_.uniform(-0.5 * len + 1.5, 0.5 * len - 1.5) * d +
+                    rng_.uniform(-0.5 * wide + 1.5, 0.5 * wide - 1.5) * n;
+    auto far = [&](const Vec2d& a, const Vec2d& b) {
+      const Vec2d ab = b - a;
+      const double t = std::clamp((xy(c) - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      return (a + t * ab - xy(c)).norm() > r.radius_m + 1.2;
+    };
+    if (!far(in, xy(v)) || !far(xy(v), out) || (c - corner).norm() < r.radius_m + 1.2) continue;
+    r.center = c + Vec3d(0.0, 0.0, 0.3 * r.radius_m);
+    spec_.rubble.push_back(r);
+    ++placed;
+  }
+  checkpoint("hall_" + std::to_string(i), corner, true);
+}
+
+}  // namespace me

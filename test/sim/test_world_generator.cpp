@@ -1,0 +1,139 @@
+// WorldGenerator: determinism, and every family's worlds against their ground truth (the Husky's
+// Reachability from the start, computed here again from the written file).
+#include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/sim/robot_model.h"
+#include "marsupial_explorer/sim/world_generator.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <tuple>
+
+namespace me {
+namespace {
+
+TEST(WorldGenerator, SameSeedSameBytes) {
+  const WorldGenerator g;
+  const WorldGenerator::Result a = g.generate(1000, WorldFamily::kPit);
+  const WorldGenerator::Result b = g.generate(1000, WorldFamily::kPit);
+  EXPECT_EQ(a.yaml, b.yaml);
+  EXPECT_EQ(toYaml(a.info), toYaml(b.info));
+  EXPECT_NE(a.yaml, g.generate(1001, WorldFamily::kPit).yaml);
+}
+
+TEST(WorldGenerator, FamilyNames) {
+  for (const std::string& name : familyNames()) {
+    const auto f = familyFromName(name);
+    ASSERT_TRUE(f.has_value()) << name;
+    if (name != "any") EXPECT_EQ(familyName(*f), name);
+  }
+  EXPECT_EQ(familyFromName("any"), WorldFamily::kMixed);
+  EXPECT_FALSE(familyFromName("cliff").has_value());
+  // Mixed picks concrete families, and more than one over a dozen seeds.
+  std::set<WorldFamily> seen;
+  for (std::uint32_t s = 1000; s < 1012; ++s) {
+    const WorldFamily f = WorldGenerator::concreteFamily(s, WorldFamily::kMixed);
+    EXPECT_NE(f, WorldFamily::kMixed);
+    seen.insert(f);
+  }
+  EXPECT_GE(seen.size(), 3u);
+  EXPECT_EQ(WorldGenerator::concreteFamily(5, WorldFamily::kShaft), WorldFamily::kShaft);
+}
+
+TEST(WorldGenerator, ConfigIsValidated) {
+  WorldGenerator::Config c;
+  c.max_attempts = 0;
+  EXPECT_THROW(WorldGenerator{c}, ConfigError);
+  c = WorldGenerator::Config();
+  c.barrier_tolerance_m = 0.0;
+  EXPECT_THROW(WorldGenerator{c}, ConfigError);
+}
+
+class EveryFamily : public ::testing::TestWithParam<std::tuple<WorldFamily, std::uint32_t>> {};
+
+TEST_P(EveryFamily, LoadsAndAgreesWithItsGroundTruth) {
+  const auto [family, seed] = GetParam();
+  const WorldGenerator g;
+  const WorldGenerator::Result r = g.generate(seed, family);
+  // The file loads with the reader's validation (start and checkpoints on a floor).
+  const World w = World::fromYamlString(r.yaml, "generated.yaml");
+  EXPECT_EQ(w.info().name, r.info.name);
+  EXPECT_EQ(r.info.family, familyName(family));
+  // Ground truth computed here, independently of the generator's own check.
+  const ReachabilityMap m =
+      Reachability(RobotModel::husky().reachabilityConfig()).compute(w, w.info().start_W);
+  ASSERT_TRUE(m.start_valid);
+  ASSERT_GE(w.info().checkpoints.size(), 3u);
+  std::size_t reachable = 0, unreachable = 0;
+  for (const Checkpoint& c : w.info().checkpoints) {
+    EXPECT_EQ(m.isReachable(c.position_W, 0.3), c.ground_reachable) << "checkpoint " << c.name;
+    (c.ground_reachable ? reachable : unreachable) += 1;
+  }
+  EXPECT_GE(reachable, 2u);
+  // Every world has floor patches, solids (boulders, rubble or narrows) and a route.
+  EXPECT_FALSE(w.patches().empty());
+  EXPECT_GT(w.numSolids(), 0u);
+  EXPECT_GE(w.info().route.size(), 3u);
+  const Vec3d extent = w.bounds().max - w.bounds().min;
+  EXPECT_LE(std::max(extent.x(), extent.y()), 62.0);
+  if (familyHasBarrier(family)) {
+    EXPECT_GE(unreachable, 2u);
+    EXPECT_FALSE(m.deployment_boundary_W.empty());
+    EXPECT_TRUE(r.info.has_barrier);
+    EXPECT_GE(r.info.beyond_volume_m3, 50.0);
+  } else {
+    EXPECT_EQ(unreachable, 0u);
+    EXPECT_TRUE(m.deployment_boundary_W.empty());
+    EXPECT_FALSE(r.info.has_barrier);
+    EXPECT_LT(r.info.beyond_volume_m3, 1.0);
+  }
+  EXPECT_EQ(r.info.boundary_points, m.deployment_boundary_W.size());
+  EXPECT_EQ(r.info.checkpoints_agreeing, r.info.checkpoints);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Families, EveryFamily,
+    ::testing::Combine(::testing::Values(WorldFamily::kDrop, WorldFamily::kPit,
+                                         WorldFamily::kStairsUp, WorldFamily::kStairsDown,
+                                         WorldFamily::kShaft, WorldFamily::kOpen),
+                       ::testing::Values(1000u, 1001u, 1002u, 1003u)),
+    [](const auto& info) {
+      return familyName(std::get<0>(info.param)) + "_" + std::to_string(std::get<1>(info.param));
+    });
+
+// Mixed worlds: each seed's family, generated as that family would be.
+TEST(WorldGenerator, MixedIsTheSeedsFamily) {
+  const WorldGenerator g;
+  for (std::uint32_t seed = 1100; seed < 1104; ++seed) {
+    const WorldFamily f = WorldGenerator::concreteFamily(seed, WorldFamily::kMixed);
+    const WorldGenerator::Result r = g.generate(seed, WorldFamily::kMixed);
+    EXPECT_EQ(r.info.family, familyName(f));
+    EXPECT_EQ(r.yaml, g.generate(seed, f).yaml);
+    EXPECT_EQ(r.info.has_barrier, familyHasBarrier(f)) << seed;
+  }
+}
+
+// The summary a tool prints names the family and the barrier's place.
+TEST(WorldGenerator, InfoSummary) {
+  const WorldGenerator g;
+  const WorldGenerator::Result r = g.generate(1002, WorldFamily::kDrop);
+  const std::string text = toYaml(r.info);
+  EXPECT_NE(text.find("family: drop"), std::string::npos) << text;
+  EXPECT_NE(text.find("has_barrier: true"), std::string::npos) << text;
+  ASSERT_FALSE(r.info.barriers.empty());
+  // The ledge checkpoint lies within a few metres of a barrier that leads beyond.
+  const World w = World::fromYamlString(r.yaml);
+  Vec3d ledge = Vec3d::Constant(1e9);
+  for (const Checkpoint& c : w.info().checkpoints) {
+    if (c.name == "ledge") ledge = c.position_W;
+  }
+  double nearest = 1e9;
+  for (const auto& b : r.info.barriers) {
+    if (b.leads_beyond) nearest = std::min(nearest, (b.centroid_W - ledge).head<2>().norm());
+  }
+  EXPECT_LT(nearest, 3.0);
+}
+
+}  // namespace
+}  // namespace me
