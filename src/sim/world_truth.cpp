@@ -152,7 +152,7 @@ class ColumnGrid {
   std::vector<std::vector<Run>> runs_;
 };
 
-/// Single-linkage clusters of the boundary points (link: horizontal distance and |dz| <= 0.5 m).
+/// Single-linkage clusters of the boundary points (link: horizontal distance, and |dz| <= 0.5 m).
 std::vector<std::vector<Vec3d>> clusters(const std::vector<Vec3d>& points, double link_m) {
   std::vector<int> label(points.size(), -1);
   std::vector<std::vector<Vec3d>> out;
@@ -207,7 +207,7 @@ GeneratedWorldInfo WorldGenerator::analyze(const World& world, const Reachabilit
   }
   grid.markRoots(keep);
   const double near_m = 2.0 * config_.volume_cell_m;  // a boundary cell and a coarse column
-  for (const auto& cluster : clusters(reach.deployment_boundary_W, 2.5 * rc.resolution_m)) {
+  for (const auto& cluster : clusters(reach.deployment_boundary_W, rc.deployment_depth_m)) {
     GeneratedWorldInfo::Barrier b;
     b.points = cluster.size();
     for (const Vec3d& p : cluster) {

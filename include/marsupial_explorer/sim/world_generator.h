@@ -17,7 +17,7 @@ namespace me {
 
 /// A world's ground truth, as the generator checks it and the world_gen tool prints it.
 struct GeneratedWorldInfo {
-  /// A cluster of deployment-boundary points (linked within two grid cells).
+  /// A cluster of deployment-boundary points (linked within the deployment depth, 1 m).
   struct Barrier {
     Vec3d centroid_W = Vec3d::Zero();  //!< [m]
     std::size_t points = 0;
