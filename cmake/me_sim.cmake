@@ -49,6 +49,12 @@ me_add_gtest(test_world_generator test/sim/test_world_generator.cpp LIBS me_sim)
 
 add_executable(world_gen src/tools/world_gen.cpp)
 target_link_libraries(world_gen me_sim Boost::program_options)
+# world_gen's arguments and files, and scripts/world_bench's arguments and table (no missions).
+me_add_gtest(test_world_gen_tools test/sim/test_world_gen_tools.cpp LIBS me_common)
+if(TARGET test_world_gen_tools)
+  add_dependencies(test_world_gen_tools world_gen)
+  target_compile_definitions(test_world_gen_tools PRIVATE ME_WORLD_GEN="$<TARGET_FILE:world_gen>")
+endif()
 
 me_add_benchmark(bench_sim bench/bench_sim.cpp LIBS me_sim)
 if(TARGET bench_sim)
