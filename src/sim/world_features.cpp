@@ -3,8 +3,9 @@
 //
 // Solids keep every floor within 1 m of the drivable floor (Reachability's deployment depth), so
 // none reads as a place to deploy at: boulders and rubble against a wall protrude at most 0.45 m,
-// free-standing boulders have a radius of at most 0.45 m, and the narrows' blocks reach into the
-// ceiling (no floor on top).
+// free-standing boulders (in halls) have a radius of at most 0.45 m and a drivable gap to every
+// wall, and the narrows' blocks reach into the ceiling (no floor on top). The route (tunnel
+// centrelines) passes every feature.
 #include "marsupial_explorer/sim/world_layout.h"
 
 #include <algorithm>
@@ -14,6 +15,9 @@ namespace me {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+//! Between a free-standing boulder and a wall: wide enough for the Husky's footprint (0.77 m)
+//! and the cells next to both walls, so the floor there is drivable [m].
+constexpr double kBoulderGap_m = 1.4;
 
 enum Feature { kWaterPartial, kWaterFull, kIce, kNarrows, kBoulders, kRubble, kGravel, kCount };
 
@@ -35,9 +39,37 @@ std::vector<Vec2d> rect(const Frame& f, double s0, double s1, double l0, double 
 
 }  // namespace
 
-void WorldLayout::placeFeatures() {
-  // Split long slots so a stretch can hold two features; shuffle; the first features are the
-  // ones every world should have.
+void WorldLayout::trimSlots() {
+  // A junction is wider than its tunnels: a feature inside it would stand free in the junction.
+  std::vector<Slot> kept;
+  for (Slot s : slots_) {
+    bool keep = true;
+    for (const WorldSpec::Junction& j : spec_.junctions) {
+      const double r = j.radius_m + 0.3, len = (s.b - s.a).norm();
+      const Vec3d d = (s.b - s.a) / len, ac = s.a - j.center;
+      // |a + t d - c| < r for t in (t0, t1)
+      const double b = ac.head<2>().dot(d.head<2>()), q = ac.head<2>().squaredNorm() - r * r;
+      const double disc = b * b - q;
+      if (disc <= 0.0) continue;
+      const double t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
+      if (t1 <= 0.0 || t0 >= len) continue;
+      // Keep the longer part outside (t0, t1).
+      if (t0 > len - t1) {
+        s.b = s.a + std::max(0.0, t0) * d;
+      } else {
+        s.a = s.a + std::min(len, t1) * d;
+      }
+      keep = (s.b - s.a).norm() >= 2.0;
+      if (!keep) break;
+    }
+    if (keep) kept.push_back(s);
+  }
+  slots_ = kept;
+}
+
+bool WorldLayout::placeFeatures() {
+  trimSlots();
+  // Split long slots so a stretch can hold two features.
   std::vector<Slot> slots;
   for (const Slot& s : slots_) {
     const double len = (s.b - s.a).norm();
@@ -49,17 +81,26 @@ void WorldLayout::placeFeatures() {
     slots.push_back({s.a, mid - 0.5 * d, s.half_width_m, s.height_m});
     slots.push_back({mid + 0.5 * d, s.b, s.half_width_m, s.height_m});
   }
-  for (std::size_t i = slots.size(); i > 1; --i) {
-    std::swap(slots[i - 1], slots[rng_.integer(0, static_cast<int>(i) - 1)]);
+  if (slots.size() < 2) return false;
+  auto shuffle = [&](auto& v) {
+    for (std::size_t i = v.size(); i > 1; --i) {
+      std::swap(v[i - 1], v[rng_.integer(0, static_cast<int>(i) - 1)]);
+    }
+  };
+  // Solids and floor patches go to the slots independently (a puddle may lie in a narrows); the
+  // first of each list is what every world has.
+  std::vector<int> solids{kNarrows, kBoulders, kRubble, kBoulders, kRubble};
+  std::vector<int> patches{kIce, kGravel, kWaterPartial};
+  shuffle(patches);
+  patches.insert(patches.begin(), rng_.chance(0.5) ? kWaterFull : kWaterPartial);
+  shuffle(slots);
+  for (std::size_t i = 0; i < slots.size() && i < solids.size(); ++i)
+    addFeature(solids[i], slots[i]);
+  shuffle(slots);
+  for (std::size_t i = 0; i < slots.size() && i < patches.size(); ++i) {
+    addFeature(patches[i], slots[i]);
   }
-  std::vector<int> kinds{kNarrows, rng_.chance(0.5) ? kWaterFull : kWaterPartial, kBoulders,
-                         kRubble};
-  std::vector<int> extra{kIce, kWaterPartial, kGravel, kBoulders};
-  for (std::size_t i = extra.size(); i > 1; --i) {
-    std::swap(extra[i - 1], extra[rng_.integer(0, static_cast<int>(i) - 1)]);
-  }
-  kinds.insert(kinds.end(), extra.begin(), extra.end());
-  for (std::size_t i = 0; i < slots.size() && i < kinds.size(); ++i) addFeature(kinds[i], slots[i]);
+  return true;
 }
 
 void WorldLayout::addFeature(int kind, const Slot& slot) {
@@ -117,18 +158,16 @@ void WorldLayout::addFeature(int kind, const Slot& slot) {
       break;
     }
     case kBoulders: {
-      // One against a wall (protruding 0.3-0.45 m), one free-standing where the tunnel is wide.
-      WorldSpec::Rubble r;
-      r.radius_m = rng_.uniform(0.35, 0.6);
-      const double protrusion = rng_.uniform(0.3, 0.45);
-      r.center = f.at(rng_.uniform(0.0, f.length), side * (f.hw + r.radius_m - protrusion),
-                      0.3 * r.radius_m);
-      r.material = rng_.chance(0.5) ? Material::kRubble : Material::kRock;
-      spec_.rubble.push_back(r);
-      const double radius = rng_.uniform(0.25, 0.45), lo = radius + 0.7, hi = f.hw - radius - 1.1;
-      if (hi > lo) {
-        r.radius_m = radius;
-        r.center = f.at(rng_.uniform(0.0, f.length), -side * rng_.uniform(lo, hi), 0.3 * radius);
+      // One or two against the walls, protruding 0.3-0.45 m (free-standing ones stand in halls,
+      // where they leave a drivable gap to every wall and stay off the route).
+      const int n = rng_.integer(1, 2);
+      for (int i = 0; i < n; ++i) {
+        WorldSpec::Rubble r;
+        r.radius_m = rng_.uniform(0.35, 0.6);
+        const double protrusion = rng_.uniform(0.3, 0.45), wall_side = i == 0 ? side : -side;
+        r.center = f.at(rng_.uniform(0.0, f.length), wall_side * (f.hw + r.radius_m - protrusion),
+                        0.3 * r.radius_m);
+        r.material = rng_.chance(0.5) ? Material::kRubble : Material::kRock;
         spec_.rubble.push_back(r);
       }
       break;
@@ -166,6 +205,13 @@ void WorldLayout::addApproachChamber(std::size_t i) {
                     {xy(v), xy(main_[i - 1]), xy(main_[i + 1])}};
   if (!clear(f)) return;
   reserve(f);
+  // Features belong in tunnels: a narrows' blocks inside the hall would stand free in it.
+  slots_.erase(std::remove_if(slots_.begin(), slots_.end(),
+                              [&](const Slot& s) {
+                                return segmentDistance2d(xy(s.a), xy(s.b), f.a, f.b) <
+                                       f.radius_m + 0.5;
+                              }),
+               slots_.end());
   const Material floors[] = {Material::kDirt, Material::kGravel, Material::kAsphalt};
   const Vec3d half(0.5 * len, 0.5 * wide, 0.0);
   spec_.chambers.push_back({"hall_" + std::to_string(i), v - half, v + half + Vec3d(0, 0, height),
@@ -177,8 +223,9 @@ void WorldLayout::addApproachChamber(std::size_t i) {
   for (int k = 0, placed = 0; k < 8 && placed < 2; ++k) {
     WorldSpec::Rubble r;
     r.radius_m = rng_.uniform(0.3, 0.45);
-    const Vec3d c = v + rng_.uniform(-0.5 * len + 1.5, 0.5 * len - 1.5) * d +
-                    rng_.uniform(-0.5 * wide + 1.5, 0.5 * wide - 1.5) * n;
+    const double keep = kBoulderGap_m + r.radius_m;  // from the hall's walls
+    const Vec3d c = v + rng_.uniform(-0.5 * len + keep, 0.5 * len - keep) * d +
+                    rng_.uniform(-0.5 * wide + keep, 0.5 * wide - keep) * n;
     auto far = [&](const Vec2d& a, const Vec2d& b) {
       const Vec2d ab = b - a;
       const double t = std::clamp((xy(c) - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);

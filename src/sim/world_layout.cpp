@@ -40,11 +40,6 @@ bool segmentsCross(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& 
   const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
-double segmentSegment(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d) {
-  if (segmentsCross(a, b, c, d)) return 0.0;
-  return std::min(
-      {pointSegment(a, c, d), pointSegment(b, c, d), pointSegment(c, a, b), pointSegment(d, a, b)});
-}
 bool bendVertex(const std::vector<Vec3d>& path, std::size_t i) {
   const double z = path[i].z();
   return (i == 0 || std::abs(path[i - 1].z() - z) < 1e-9) &&
@@ -52,6 +47,12 @@ bool bendVertex(const std::vector<Vec3d>& path, std::size_t i) {
 }
 
 }  // namespace
+
+double segmentDistance2d(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d) {
+  if (segmentsCross(a, b, c, d)) return 0.0;
+  return std::min(
+      {pointSegment(a, c, d), pointSegment(b, c, d), pointSegment(c, a, b), pointSegment(d, a, b)});
+}
 
 WorldLayout::WorldLayout(WorldFamily family, std::uint32_t stream_seed)
     : family_(family), rng_(stream_seed) {}
@@ -64,7 +65,7 @@ bool WorldLayout::clear(const Footprint& f) const {
       for (const Vec2d& k : g.joints) joined = joined || (j - k).norm() < 1e-6;
     }
     if (joined) continue;
-    if (segmentSegment(f.a, f.b, g.a, g.b) < f.radius_m + g.radius_m + kRockBetween_m) {
+    if (segmentDistance2d(f.a, f.b, g.a, g.b) < f.radius_m + g.radius_m + kRockBetween_m) {
       return false;
     }
   }
@@ -120,7 +121,7 @@ bool WorldLayout::addTunnel(WorldSpec::Tunnel t, const Path& path, const std::ve
     const double needed = 2.0 * hw + kRockBetween_m;
     double along = 0.0;
     for (std::size_t k = mine.size(); k-- > 0;) {
-      if (along >= needed && segmentSegment(f.a, f.b, mine[k].a, mine[k].b) < needed) {
+      if (along >= needed && segmentDistance2d(f.a, f.b, mine[k].a, mine[k].b) < needed) {
         return false;
       }
       along += (mine[k].b - mine[k].a).norm();
@@ -280,7 +281,10 @@ std::optional<WorldSpec> WorldLayout::build(double max_extent_m) {
     if (why_.empty()) why_ = "no room for the barrier";
     return std::nullopt;
   }
-  placeFeatures();
+  if (!placeFeatures()) {
+    why_ = "too few straight stretches for the features";
+    return std::nullopt;
+  }
   Vec2d lo = Vec2d::Constant(1e9), hi = Vec2d::Constant(-1e9);
   for (const Footprint& f : footprints_) {
     lo = lo.cwiseMin(f.a.cwiseMin(f.b) - Vec2d::Constant(f.radius_m));

@@ -30,6 +30,9 @@ std::optional<WorldFamily> familyFromName(const std::string& name);
 std::vector<std::string> familyNames();  //!< every name familyFromName accepts
 bool familyHasBarrier(WorldFamily f);
 
+/// Shortest distance between the xy segments ab and cd [m].
+double segmentDistance2d(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d);
+
 /// Uniform numbers from std::mt19937 with the arithmetic written out (the standard
 /// distributions differ between library versions; this stream does not).
 class GenRandom {
@@ -93,7 +96,8 @@ class WorldLayout {
   bool addLoop();
   void addApproachChamber(std::size_t vertex);
   void addJunction(const Vec3d& at, const std::vector<double>& headings_rad);
-  void placeFeatures();
+  void trimSlots();
+  bool placeFeatures();  //!< false when fewer than two straight stretches are left
   void addFeature(int kind, const Slot& s);
   bool clear(const Footprint& f) const;
   void reserve(const Footprint& f) { footprints_.push_back(f); }
