@@ -65,11 +65,13 @@ TEST_P(EveryFamily, LoadsAndAgreesWithItsGroundTruth) {
       Reachability(RobotModel::husky().reachabilityConfig()).compute(w, w.info().start_W);
   ASSERT_TRUE(m.start_valid);
   ASSERT_GE(w.info().checkpoints.size(), 3u);
-  std::size_t reachable = 0, unreachable = 0;
+  std::size_t reachable = 0, unreachable = 0, narrows = 0;
   for (const Checkpoint& c : w.info().checkpoints) {
     EXPECT_EQ(m.isReachable(c.position_W, 0.3), c.ground_reachable) << "checkpoint " << c.name;
     (c.ground_reachable ? reachable : unreachable) += 1;
+    narrows += c.name.rfind("narrows", 0) == 0;  // the gap of a narrows, which the Husky passes
   }
+  EXPECT_GE(narrows, 1u);
   EXPECT_GE(reachable, 2u);
   // Every world has floor patches, solids (boulders, rubble or narrows) and a route.
   EXPECT_FALSE(w.patches().empty());
