@@ -37,6 +37,87 @@ std::vector<Vec2d> rect(const Frame& f, double s0, double s1, double l0, double 
   return {xy(f.at(s0, l0)), xy(f.at(s1, l0)), xy(f.at(s1, l1)), xy(f.at(s0, l1))};
 }
 
+/// A floor patch (kWaterPartial, kWaterFull, kIce, kGravel) 1.5-3.5 m long in the slot; a partial
+/// one covers one side from about the centreline, a full one reaches under both walls.
+void addPatch(GenRandom& rng, const Frame& f, int kind, double side, const std::string& id,
+              WorldSpec* spec) {
+  const double wall = f.hw + 0.3;
+  std::string name = "puddle";
+  Material m = Material::kWater;
+  double l0 = -wall, l1 = wall;  // full width
+  auto partial = [&] {           // from about the centreline to one wall
+    l0 = side * rng.uniform(-0.3, 0.3);
+    l1 = side * wall;
+  };
+  if (kind == kWaterPartial) {
+    partial();
+  } else if (kind == kWaterFull) {
+    name = "water";
+  } else if (kind == kIce) {
+    name = "ice";
+    m = Material::kIce;
+    if (!rng.chance(0.5)) partial();
+  } else {
+    name = "gravel";
+    m = rng.chance(0.5) ? Material::kGravel : Material::kSand;
+  }
+  const double len = std::min(f.length, rng.uniform(1.5, 3.5));
+  const double s0 = rng.uniform(0.0, f.length - len);
+  const double z = f.a.z();
+  spec->patches.push_back({name + "_" + id, m, rect(f, s0, s0 + len, l0, l1), z - 0.15, z + 0.15});
+}
+
+/// Two rock blocks from the walls leaving a 1.6-2.4 m gap, reaching into floor and ceiling; a
+/// checkpoint in the gap.
+void addNarrows(GenRandom& rng, const Frame& f, const std::string& id, WorldSpec* spec) {
+  const double gap = rng.uniform(1.6, std::min(2.4, 2.0 * f.hw - 0.8));
+  const double offset = rng.uniform(-1.0, 1.0) * std::min(0.3, f.hw - 0.5 * gap - 0.3);
+  const double len = std::min(f.length, rng.uniform(1.2, 2.5));
+  const double s = rng.uniform(0.5 * len, f.length - 0.5 * len);
+  const double outer = f.hw + 0.6, size_z = f.height + 1.2;
+  for (double sgn : {-1.0, 1.0}) {
+    const double inner = offset + sgn * 0.5 * gap;
+    WorldSpec::Rubble r;
+    r.shape = WorldSpec::Rubble::Shape::kBox;
+    r.center = f.at(s, 0.5 * (inner + sgn * outer), 0.5 * size_z - 0.2);
+    r.size_m = Vec3d(len, std::abs(sgn * outer - inner), size_z);
+    r.yaw_deg = f.headingDeg();
+    r.material = Material::kRock;
+    spec->rubble.push_back(r);
+  }
+  spec->checkpoints.push_back({"narrows_" + id, f.at(s, offset), true});
+}
+
+/// One or two boulders against the walls, protruding 0.3-0.45 m (free-standing ones stand in
+/// halls, where they leave a drivable gap to every wall and stay off the route).
+void addWallBoulders(GenRandom& rng, const Frame& f, double side, WorldSpec* spec) {
+  const int n = rng.integer(1, 2);
+  for (int i = 0; i < n; ++i) {
+    WorldSpec::Rubble r;
+    r.radius_m = rng.uniform(0.35, 0.6);
+    const double protrusion = rng.uniform(0.3, 0.45), wall_side = i == 0 ? side : -side;
+    r.center = f.at(rng.uniform(0.0, f.length), wall_side * (f.hw + r.radius_m - protrusion),
+                    0.3 * r.radius_m);
+    r.material = rng.chance(0.5) ? Material::kRubble : Material::kRock;
+    spec->rubble.push_back(r);
+  }
+}
+
+/// Two to four small boxes along one wall, protruding 0.15-0.3 m (plus their yaw).
+void addRubble(GenRandom& rng, const Frame& f, double side, WorldSpec* spec) {
+  const int n = rng.integer(2, 4);
+  double s = rng.uniform(0.0, std::max(0.0, f.length - 0.8 * n));
+  for (int i = 0; i < n && s < f.length; ++i, s += rng.uniform(0.6, 1.0)) {
+    WorldSpec::Rubble r;
+    r.shape = WorldSpec::Rubble::Shape::kBox;
+    r.size_m = Vec3d(rng.uniform(0.25, 0.5), rng.uniform(0.25, 0.5), rng.uniform(0.15, 0.4));
+    const double protrusion = rng.uniform(0.15, 0.3);
+    r.center = f.at(s, side * (f.hw - protrusion + 0.5 * r.size_m.y()), 0.5 * r.size_m.z() - 0.05);
+    r.yaw_deg = f.headingDeg() + rng.uniform(-25.0, 25.0);
+    spec->rubble.push_back(r);
+  }
+}
+
 }  // namespace
 
 void WorldLayout::trimSlots() {
@@ -111,83 +192,20 @@ void WorldLayout::addFeature(int kind, const Slot& slot) {
   f.n = Vec3d(-f.d.y(), f.d.x(), 0.0);
   f.hw = slot.half_width_m;
   f.height = slot.height_m;
-  const double z = slot.a.z(), side = rng_.sign();
+  const double side = rng_.sign();
   const std::string id = std::to_string(spec_.patches.size() + spec_.rubble.size());
-  auto patch = [&](const std::string& name, Material m, double l0, double l1) {
-    const double len = std::min(f.length, rng_.uniform(1.5, 3.5));
-    const double s0 = rng_.uniform(0.0, f.length - len);
-    spec_.patches.push_back(
-        {name + "_" + id, m, rect(f, s0, s0 + len, l0, l1), z - 0.15, z + 0.15});
-  };
-  const double wall = f.hw + 0.3;  // a full-width patch reaches under the walls
   switch (kind) {
-    case kWaterPartial:
-      patch("puddle", Material::kWater, side * rng_.uniform(-0.3, 0.3), side * wall);
+    case kNarrows:
+      addNarrows(rng_, f, id, &spec_);
       break;
-    case kWaterFull:
-      patch("water", Material::kWater, -wall, wall);
+    case kBoulders:
+      addWallBoulders(rng_, f, side, &spec_);
       break;
-    case kIce:
-      if (rng_.chance(0.5)) {
-        patch("ice", Material::kIce, -wall, wall);
-      } else {
-        patch("ice", Material::kIce, side * rng_.uniform(-0.3, 0.3), side * wall);
-      }
+    case kRubble:
+      addRubble(rng_, f, side, &spec_);
       break;
-    case kGravel:
-      patch("gravel", rng_.chance(0.5) ? Material::kGravel : Material::kSand, -wall, wall);
-      break;
-    case kNarrows: {
-      const double gap = rng_.uniform(1.6, std::min(2.4, 2.0 * f.hw - 0.8));
-      const double offset = rng_.uniform(-1.0, 1.0) * std::min(0.3, f.hw - 0.5 * gap - 0.3);
-      const double len = std::min(f.length, rng_.uniform(1.2, 2.5));
-      const double s = rng_.uniform(0.5 * len, f.length - 0.5 * len);
-      const double outer = f.hw + 0.6, size_z = f.height + 1.2;
-      for (double sgn : {-1.0, 1.0}) {
-        const double inner = offset + sgn * 0.5 * gap;
-        const double mid = 0.5 * (inner + sgn * outer);
-        WorldSpec::Rubble r;
-        r.shape = WorldSpec::Rubble::Shape::kBox;
-        r.center = f.at(s, mid, 0.5 * size_z - 0.2);
-        r.size_m = Vec3d(len, std::abs(sgn * outer - inner), size_z);
-        r.yaw_deg = f.headingDeg();
-        r.material = Material::kRock;
-        spec_.rubble.push_back(r);
-      }
-      checkpoint("narrows_" + id, f.at(s, offset), true);
-      break;
-    }
-    case kBoulders: {
-      // One or two against the walls, protruding 0.3-0.45 m (free-standing ones stand in halls,
-      // where they leave a drivable gap to every wall and stay off the route).
-      const int n = rng_.integer(1, 2);
-      for (int i = 0; i < n; ++i) {
-        WorldSpec::Rubble r;
-        r.radius_m = rng_.uniform(0.35, 0.6);
-        const double protrusion = rng_.uniform(0.3, 0.45), wall_side = i == 0 ? side : -side;
-        r.center = f.at(rng_.uniform(0.0, f.length), wall_side * (f.hw + r.radius_m - protrusion),
-                        0.3 * r.radius_m);
-        r.material = rng_.chance(0.5) ? Material::kRubble : Material::kRock;
-        spec_.rubble.push_back(r);
-      }
-      break;
-    }
-    case kRubble: {
-      const int n = rng_.integer(2, 4);
-      double s = rng_.uniform(0.0, std::max(0.0, f.length - 0.8 * n));
-      for (int i = 0; i < n && s < f.length; ++i, s += rng_.uniform(0.6, 1.0)) {
-        WorldSpec::Rubble r;
-        r.shape = WorldSpec::Rubble::Shape::kBox;
-        r.size_m = Vec3d(rng_.uniform(0.25, 0.5), rng_.uniform(0.25, 0.5), rng_.uniform(0.15, 0.4));
-        const double protrusion = rng_.uniform(0.15, 0.3);
-        r.center =
-            f.at(s, side * (f.hw - protrusion + 0.5 * r.size_m.y()), 0.5 * r.size_m.z() - 0.05);
-        r.yaw_deg = f.headingDeg() + rng_.uniform(-25.0, 25.0);
-        spec_.rubble.push_back(r);
-      }
-      break;
-    }
     default:
+      addPatch(rng_, f, kind, side, id, &spec_);
       break;
   }
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <string>
 #include <tuple>
@@ -75,6 +76,15 @@ TEST_P(EveryFamily, LoadsAndAgreesWithItsGroundTruth) {
   EXPECT_GE(reachable, 2u);
   // Every world has floor patches, solids (boulders, rubble or narrows) and a route.
   EXPECT_FALSE(w.patches().empty());
+  for (const MaterialPatch& p : w.patches()) {  // shoelace: every patch covers some floor
+    double area2 = 0.0;
+    for (std::size_t i = 0; i < p.polygon.size(); ++i) {
+      const Vec2d& a = p.polygon[i];
+      const Vec2d& b = p.polygon[(i + 1) % p.polygon.size()];
+      area2 += a.x() * b.y() - a.y() * b.x();
+    }
+    EXPECT_GT(0.5 * std::abs(area2), 1.0) << p.name;
+  }
   EXPECT_GT(w.numSolids(), 0u);
   EXPECT_GE(w.info().route.size(), 3u);
   const Vec3d extent = w.bounds().max - w.bounds().min;
