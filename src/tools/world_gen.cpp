@@ -28,11 +28,12 @@ void writeFile(const std::string& path, const std::string& text) {
 int main(int argc, char** argv) {
   po::options_description opts(
       "world_gen --seed N --out w.yaml [--family F] [--info info.yaml]\n"
+      "world_gen --analyze w.yaml [--info info.yaml]\n"
       "Writes a generated world (docs/worlds.md, \"Generated worlds\") whose ground truth\n"
       "(the Husky's reachability from the start) agrees with its family, and prints that\n"
       "ground truth. Seeds 1000-1999 are for tuning; 2000 and up are held back for evaluation");
   long long seed = -1;
-  std::string out, family_name = "mixed", info_path;
+  std::string out, family_name = "mixed", info_path, analyze;
   bool verbose = false;
   opts.add_options()("help,h", "print this help")("seed", po::value(&seed),
                                                   "world seed, 0 .. 4294967295 (required)")(
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
       "family", po::value(&family_name)->default_value("mixed"),
       ("one of: " + joined(me::familyNames())).c_str())(
       "info", po::value(&info_path), "also write the ground-truth summary (YAML) to this file")(
-      "verbose,v", po::bool_switch(&verbose), "say why each rejected layout was rejected");
+      "verbose,v", po::bool_switch(&verbose), "say why each rejected layout was rejected")(
+      "analyze", po::value(&analyze), "print the ground truth of an existing world file instead");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -52,6 +54,22 @@ int main(int argc, char** argv) {
   if (vm.count("help")) {
     std::cout << opts << "\n";
     return 0;
+  }
+  if (!analyze.empty()) {
+    if (vm.count("seed") || !out.empty()) {
+      std::cerr << "world_gen: --analyze takes no --seed or --out\n(see world_gen --help)\n";
+      return 2;
+    }
+    try {
+      const std::string info =
+          me::toYaml(me::WorldGenerator().analyze(me::World::fromYamlFile(analyze)));
+      if (!info_path.empty()) writeFile(info_path, info);
+      std::cout << info;
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "world_gen: error: " << e.what() << "\n";
+      return 1;
+    }
   }
   const auto family = me::familyFromName(family_name);
   std::string bad;

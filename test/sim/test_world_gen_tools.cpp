@@ -68,6 +68,13 @@ TEST_F(Tools, WorldGenWritesTheWorldAndItsInfo) {
   r = worldGen("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(has(r, "--family"));
+  // The ground truth of an existing world.
+  r = worldGen("--analyze " + std::string(ME_SOURCE_DIR) + "/config/worlds/stairs_short.yaml");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(has(r, "name: stairs_short")) << r.output;
+  EXPECT_TRUE(has(r, "has_barrier: true")) << r.output;
+  EXPECT_EQ(worldGen("--analyze " + w + " --seed 3").code, 2);
+  EXPECT_EQ(worldGen("--analyze /nonexistent.yaml").code, 1);
 }
 
 TEST_F(Tools, WorldGenRefusesBadArguments) {

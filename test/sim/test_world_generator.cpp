@@ -126,6 +126,43 @@ TEST(WorldGenerator, MixedIsTheSeedsFamily) {
   }
 }
 
+// The analysis on the shipped worlds, whose barriers are known (docs/worlds.md).
+TEST(WorldGenerator, AnalyzesTheShippedWorlds) {
+  const WorldGenerator g;
+  auto shipped = [](const std::string& name) {
+    return World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/" + name + ".yaml");
+  };
+  // stairs_short: one barrier, the stairs' foot (x 10-12 m), the stairs and gallery beyond.
+  const GeneratedWorldInfo s = g.analyze(shipped("stairs_short"));
+  EXPECT_TRUE(s.start_valid);
+  EXPECT_TRUE(s.has_barrier);
+  EXPECT_EQ(s.checkpoints_agreeing, s.checkpoints);
+  EXPECT_GT(s.beyond_volume_m3, 100.0);
+  for (const auto& b : s.barriers) {
+    EXPECT_GT(b.centroid_W.x(), 10.0);
+    EXPECT_LT(b.centroid_W.x(), 12.0);
+  }
+  // stairs_gallery: the stairs, the pit and the shaft each lead beyond.
+  const GeneratedWorldInfo sg = g.analyze(shipped("stairs_gallery"));
+  bool stairs = false, pit = false, shaft = false;
+  for (const auto& b : sg.barriers) {
+    if (!b.leads_beyond) continue;
+    stairs |= b.centroid_W.x() > 27.0 && b.centroid_W.x() < 30.5;
+    pit |=
+        std::abs(b.centroid_W.x() - 12.0) < 2.0 && b.centroid_W.y() > 7.0 && b.centroid_W.y() < 9.0;
+    shaft |= (b.centroid_W.head<2>() - Vec2d(20.0, 0.0)).norm() < 1.5;
+  }
+  EXPECT_TRUE(stairs);
+  EXPECT_TRUE(pit);
+  EXPECT_TRUE(shaft);
+  // tunnel_junction: every branch is drivable; what lies beyond the reach (the top of the
+  // lifted disc at south_rising's sloped dead end, pockets by boulders) is far below the 50 m³
+  // that makes a barrier worth a deployment.
+  const GeneratedWorldInfo tj = g.analyze(shipped("tunnel_junction"));
+  EXPECT_EQ(tj.checkpoints_agreeing, tj.checkpoints);
+  EXPECT_LT(tj.beyond_volume_m3, 50.0);
+}
+
 // The summary a tool prints names the family and the barrier's place.
 TEST(WorldGenerator, InfoSummary) {
   const WorldGenerator g;
