@@ -150,8 +150,8 @@ WorldGenerator::Result WorldGenerator::generate(std::uint32_t seed, WorldFamily 
     result.info.attempt = attempt;
     return result;
   }
-  throw std::runtime_error("no " + familyName(family) + " layout for seed " +
-                           std::to_string(seed) + " agreed with its ground truth in " +
+  throw std::runtime_error("no " + familyName(family) + " layout for seed " + std::to_string(seed) +
+                           " agreed with its ground truth in " +
                            std::to_string(config_.max_attempts) +
                            " attempts (last: " + last_reason + ")");
 }

@@ -84,9 +84,12 @@ WorldLayout::Path WorldLayout::makePath(const Vec3d& start, double heading, int 
   for (int s = 0; s < segments; ++s) {
     if (s > 0) heading += rng_.sign() * rng_.uniform(15.0 * kDeg, max_turn);
     const Vec3d d = dir(heading);
-    const double len = rng_.uniform(min_len, max_len);
     const double flat = hw + 1.0;
-    if (s == grade_at && len > 2.0 * flat + 3.0) {
+    // A graded segment is long enough for its flat ends and at least 3 m of slope.
+    const double len = s == grade_at ? rng_.uniform(std::max(min_len, 2.0 * flat + 3.0),
+                                                    std::max(max_len, 2.0 * flat + 6.0))
+                                     : rng_.uniform(min_len, max_len);
+    if (s == grade_at) {
       const double slope_len = len - 2.0 * flat;
       const double grade = rng_.sign() * rng_.uniform(4.0 * kDeg, max_grade);
       const Vec3d foot = p + flat * d;
@@ -185,7 +188,7 @@ bool WorldLayout::buildApproach() {
 bool WorldLayout::addBranch(std::size_t i) {
   const Vec3d v = main_[i];
   const double in = headingOf(v, main_[i - 1]), out = headingOf(v, main_[i + 1]);
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  for (int attempt = 0; attempt < 10; ++attempt) {
     const double h = rng_.uniform(0.0, 2.0 * M_PI);
     if (angleBetween(h, in) < kMinSeparation || angleBetween(h, out) < kMinSeparation) continue;
     const double width = rng_.uniform(3.0, width_m_);
@@ -257,23 +260,37 @@ std::optional<WorldSpec> WorldLayout::build(double max_extent_m) {
     why_ = "no room for a loop";
     return std::nullopt;
   }
-  int branches = rng_.integer(1, 2);
-  bool chamber = rng_.chance(family_ == WorldFamily::kOpen ? 0.7 : 0.5);
-  std::vector<std::size_t> used;
-  for (const auto& j : spec_.junctions) {
-    for (std::size_t i = 0; i < main_.size(); ++i) {
-      if ((xy(j.center) - xy(main_[i])).norm() < 1e-6) used.push_back(i);
-    }
-  }
+  // One or two dead-end branches (at least one: a layout without room for one is rejected) and
+  // perhaps a hall, each at its own bend vertex.
+  std::vector<std::size_t> free;
   for (std::size_t i = 1; i + 1 < main_.size(); ++i) {
-    if (!bendVertex(main_, i) || std::count(used.begin(), used.end(), i)) continue;
-    if (branches > 0 && rng_.chance(0.7) && addBranch(i)) {
-      --branches;
-    } else if (chamber) {
-      addApproachChamber(i);
-      chamber = false;
-    }
+    bool used = !bendVertex(main_, i);
+    for (const auto& j : spec_.junctions)
+      used = used || (xy(j.center) - xy(main_[i])).norm() < 1e-6;
+    if (!used) free.push_back(i);
   }
+  for (std::size_t k = free.size(); k > 1; --k) {
+    std::swap(free[k - 1], free[rng_.integer(0, static_cast<int>(k) - 1)]);
+  }
+  int branches = rng_.integer(1, 2);
+  const int wanted = branches;
+  std::optional<std::size_t> hall;
+  if (rng_.chance(family_ == WorldFamily::kOpen ? 0.7 : 0.5) && free.size() >= 2) {
+    hall = free.back();
+    free.pop_back();
+  }
+  for (std::size_t i : free) {
+    if (branches > 0 && addBranch(i)) --branches;
+  }
+  if (hall && branches == wanted && addBranch(*hall)) {  // the hall's vertex as a last resort
+    --branches;
+    hall.reset();
+  }
+  if (branches == wanted) {
+    why_ = "no room for a side branch";
+    return std::nullopt;
+  }
+  if (hall) addApproachChamber(*hall);
   if (family_ == WorldFamily::kOpen) {
     const Vec3d end = main_.back(), back = (main_[main_.size() - 2] - end).normalized();
     checkpoint("main_end", end + 0.5 * back, true);

@@ -231,10 +231,10 @@ std::string toYaml(const GeneratedWorldInfo& info) {
   if (info.barriers.empty()) os << " []";
   os << "\n";
   for (const auto& b : info.barriers) {
-    const Vec3d c = b.centroid_W + Vec3d::Zero();  // no "-0.00"
-    os << "  - {centroid: [" << c.x() + 0.0 << ", " << c.y() + 0.0 << ", " << c.z() + 0.0
-       << "], points: " << b.points << ", leads_beyond: " << (b.leads_beyond ? "true" : "false")
-       << "}\n";
+    // Rounded to centimetres first, so that a small negative value prints as 0.00, not -0.00.
+    const Vec3d c = (b.centroid_W * 100.0).array().round() / 100.0 + 0.0;
+    os << "  - {centroid: [" << c.x() << ", " << c.y() << ", " << c.z() << "], points: " << b.points
+       << ", leads_beyond: " << (b.leads_beyond ? "true" : "false") << "}\n";
   }
   os << "beyond_volume_m3: " << info.beyond_volume_m3 << "\ncheckpoints: " << info.checkpoints
      << "\ncheckpoints_agreeing: " << info.checkpoints_agreeing << "\n";
