@@ -27,7 +27,9 @@ TEST(WorldGenerator, FamilyNames) {
   for (const std::string& name : familyNames()) {
     const auto f = familyFromName(name);
     ASSERT_TRUE(f.has_value()) << name;
-    if (name != "any") EXPECT_EQ(familyName(*f), name);
+    if (name != "any") {
+      EXPECT_EQ(familyName(*f), name);
+    }
   }
   EXPECT_EQ(familyFromName("any"), WorldFamily::kMixed);
   EXPECT_FALSE(familyFromName("cliff").has_value());
