@@ -48,17 +48,31 @@ double steepestGradeAt(const std::vector<TunnelSpec>& tunnels, const Vec3d& v) {
 void WorldBuilder::addTunnels(const std::vector<TunnelSpec>& tunnels) {
   for (const TunnelSpec& t : tunnels) {
     const double hw = 0.5 * t.width_m, hh = 0.5 * t.height_m;
+    // At a crest (the pitch decreases: the top of a rise, the start of a descent) the two boxes'
+    // end faces, square to their own grades, open a wedge of rock between them that stands on
+    // the floor up to a joint disc lifted above it (a low roof, then a step onto its top). Both
+    // boxes reach past the vertex by the wedge's width at the ceiling, over the other's floor.
+    const auto pitchOf = [&](std::size_t i) {
+      const Vec3d d = t.points[i + 1] - t.points[i];
+      return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+    };
+    const auto crestReach = [&](std::size_t vertex) {
+      if (vertex == 0 || vertex + 1 >= t.points.size()) return 0.0;
+      const double turn = pitchOf(vertex - 1) - pitchOf(vertex);
+      return turn > 1e-6 ? t.height_m * std::tan(std::min(turn, 1.2)) + 0.05 : 0.0;
+    };
     for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
       const Vec3d& a = t.points[i];
       const Vec3d& b = t.points[i + 1];
       double length = 0.0;
       const Mat3d R = segmentRotation(a, b, &length);
       if (length < 1e-6) continue;
+      const double back = crestReach(i), ahead = crestReach(i + 1);
       Primitive p;
       p.kind = Primitive::Kind::kBox;
       p.R_W_P = R;
-      p.half_m = Vec3d(0.5 * length, hw, hh);
-      p.center = 0.5 * (a + b) + R * Vec3d(0.0, 0.0, hh);
+      p.half_m = Vec3d(0.5 * (length + back + ahead), hw, hh);
+      p.center = 0.5 * (a + b) + R * Vec3d(0.5 * (ahead - back), 0.0, hh);
       world_->addCarve(p, t.floor, t.walls);
       if (t.wall_roughness_m > 0.0) addWallBlocks(t, a, b);
     }

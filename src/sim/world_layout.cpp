@@ -2,11 +2,10 @@
 //
 // Tunnels are built so that no joint leaves a step (docs/worlds.md, "Generated worlds"): a tunnel
 // bends only at a vertex whose two segments are flat; a grade is a straight stretch joined to
-// flat ones at collinear vertices, and its crest (where the pitch decreases, and the two boxes
-// leave a rock wedge above the floor) gets a junction disc of the tunnel's half width on the crest
-// floor. Branches and loops leave through a junction wide enough that the tunnels' walls meet
-// inside it (no acute rock corner, whose floor would lie farther than 1 m from the drivable
-// floor and read as a place to deploy at).
+// flat ones at collinear vertices (the world builder lifts a grade's joint discs and closes the
+// rock wedge at its crest, docs/worlds.md). Branches and loops leave through a junction wide enough
+// that the tunnels' walls meet inside it (no acute rock corner, whose floor would lie farther than
+// 1 m from the drivable floor and read as a place to deploy at).
 #include "marsupial_explorer/sim/world_layout.h"
 
 #include <algorithm>
@@ -79,7 +78,7 @@ WorldLayout::Path WorldLayout::makePath(const Vec3d& start, double heading, int 
   const int grade_at = (max_grade > 0.0 && segments >= 2 && rng_.chance(0.6))
                            ? rng_.integer(1, std::max(1, segments - 2))
                            : -1;
-  Path path{{start}, {}};
+  Path path{{start}};
   Vec3d p = start;
   for (int s = 0; s < segments; ++s) {
     if (s > 0) heading += rng_.sign() * rng_.uniform(15.0 * kDeg, max_turn);
@@ -96,8 +95,6 @@ WorldLayout::Path WorldLayout::makePath(const Vec3d& start, double heading, int 
       const Vec3d top = foot + slope_len * d + Vec3d(0, 0, slope_len * std::tan(grade));
       path.points.push_back(foot);
       path.points.push_back(top);
-      // The crest: where the pitch decreases (top of a rise, or the start of a descent).
-      path.crests.push_back(grade > 0.0 ? top : foot);
       p = top + flat * d;
     } else {
       p += len * d;
@@ -132,7 +129,6 @@ bool WorldLayout::addTunnel(WorldSpec::Tunnel t, const Path& path, const std::ve
     mine.push_back(f);
   }
   footprints_.insert(footprints_.end(), mine.begin(), mine.end());
-  for (const Vec3d& c : path.crests) spec_.junctions.push_back({c, hw, t.height_m, t.floor});
   if (slots) {
     for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
       const Vec3d &a = t.points[i], &b = t.points[i + 1];
@@ -230,7 +226,7 @@ bool WorldLayout::addLoop() {
     if (!separated(a, ha) || !separated(b, hb)) continue;
     const double width = rng_.uniform(3.2, width_m_);
     const WorldSpec::Tunnel t{"loop", {}, width, height_m_, roughness_m_, floor_};
-    if (!addTunnel(t, {{va, ca, cb, vb}, {}}, {xy(va), xy(vb)}, true)) continue;
+    if (!addTunnel(t, {{va, ca, cb, vb}}, {xy(va), xy(vb)}, true)) continue;
     addJunction(va, {headingOf(va, main_[a - 1]), headingOf(va, main_[a + 1]), ha});
     std::vector<double> at_b{headingOf(vb, main_[b - 1]), hb};
     if (b + 1 < main_.size()) at_b.push_back(headingOf(vb, main_[b + 1]));

@@ -200,6 +200,32 @@ TEST(WorldQueries, GradesJoinSmoothlyAtAVertexOfTwoTunnels) {
   }
 }
 
+// A crest (flat, then down 12°; up 12°, then flat) within one tunnel: the floor follows the two
+// grades with the tunnel's full headroom over it, no rock wedge left between the two boxes' end
+// faces (it stood on the floor, 0.25 m high at 5 cm past the vertex, under a 0.42 m lifted disc).
+TEST(WorldQueries, ACrestLeavesNoRockOnTheFloor) {
+  const double g = std::tan(12.0 * M_PI / 180.0);
+  const std::string down = "[[0, 0, 0], [10, 0, 0], [20, 0, " + std::to_string(-10.0 * g) + "]]";
+  const std::string up = "[[0, 0, 0], [10, 0, " + std::to_string(10.0 * g) + "], [20, 0, " +
+                         std::to_string(10.0 * g) + "]]";
+  for (const std::string& points : {down, up}) {
+    const World w = World::fromYamlString(
+        "name: crest\nstart: {position: [1, 0, 0]}\ntunnels: "
+        "[{name: t, points: " +
+        points + ", width_m: 4.0, height_m: 3.0}]\n");
+    for (double x = 6.0; x <= 14.0; x += 0.05) {
+      for (const double y : {-1.5, 0.0, 1.5}) {
+        const auto levels = w.groundLevels(x, y);
+        ASSERT_EQ(levels.size(), 1u) << points << " at " << x << ", " << y;
+        const double plane =
+            points == down ? (x <= 10.0 ? 0.0 : -(x - 10.0) * g) : (x <= 10.0 ? x * g : 10.0 * g);
+        EXPECT_NEAR(levels[0].z_m, plane, 0.06) << points << " at " << x;
+        EXPECT_GT(levels[0].clearance_m, 2.5) << points << " at " << x << ", " << y;
+      }
+    }
+  }
+}
+
 TEST(WorldYaml, EveryShippedWorldLoads) {
   for (const char* name : {"stairs_gallery", "tunnel_junction", "mixed_terrain", "drop_cavern"}) {
     const World w =

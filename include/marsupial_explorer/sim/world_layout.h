@@ -82,10 +82,9 @@ class WorldLayout {
 
   // Approach network (world_layout.cpp).
   bool buildApproach();
-  /// A tunnel centreline and the crests of its grades (each gets a junction disc).
+  /// A tunnel centreline.
   struct Path {
     std::vector<Vec3d> points;
-    std::vector<Vec3d> crests;
   };
   Path makePath(const Vec3d& start, double heading_rad, int segments, double min_len_m,
                 double max_len_m, double max_turn_rad, double max_grade_rad, double half_width_m);
