@@ -82,9 +82,9 @@ Vec3d leftOf(const Vec3d& a, const Vec3d& b) {
   return n > 1e-9 ? Vec3d(-d.y() / n, d.x() / n, 0.0) : Vec3d::Zero();
 }
 
-/// A wheel track: its floor must be observed (gaps as on the centre line) and not lower than the
-/// centre line's floor at the same station by more than the step limit (the footprint would hang
-/// over a ledge beside the path). Rises are not counted: the tracks brush wall feet.
+/// A wheel track: its floor must be observed (gaps as on the centre line) and within the step
+/// limit of the centre line's floor at the same station (else the footprint would hang over a
+/// ledge beside the path, or a wheel climb a step beside it).
 class TrackLine {
  public:
   explicit TrackLine(const FloorRuleConfig& c) : c_(c) {}
@@ -100,6 +100,7 @@ class TrackLine {
     seen_ = true;
     gap_start_.reset();
     if (centre && *centre - *h > c_.max_step_m) return end(at, FloorEnd::Kind::kDrop);
+    if (centre && *h - *centre > c_.max_step_m) return end(at, FloorEnd::Kind::kRise);
     return std::nullopt;
   }
   std::optional<FloorEnd> finish() const {

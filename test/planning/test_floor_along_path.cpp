@@ -209,10 +209,14 @@ TEST(FloorEndAlong, AWheelTrackOverADropEndsIt) {
   FloorRuleConfig centre_only;
   centre_only.track_offset_m = 0.0;
   EXPECT_EQ(floorEndAlong(straight(0, 6), ledge, centre_only).at_m, kInf);
-  // A wall's foot beside a track (the floor rises there) does not end it: rises count only on
-  // the centre line.
-  const FloorOfXY wall_foot([](double, double y) { return y > 0.25 ? 0.5 : 0.0; });
-  EXPECT_EQ(floorEndAlong(straight(0, 6), wall_foot, FloorRuleConfig{}).at_m, kInf);
+  // A low step beside the path (0.15 m, below the body capsule) under a track ends it too: the
+  // Husky's wheel would have to climb it. A track on the same floor as the centre line does not.
+  const FloorOfXY side_step([](double x, double y) { return (x > 2.0 && y > 0.25) ? 0.15 : 0.0; });
+  const FloorEnd rise = floorEndAlong(straight(0, 6), side_step, FloorRuleConfig{});
+  EXPECT_EQ(rise.kind, FloorEnd::Kind::kRise);
+  EXPECT_NEAR(rise.at_m, 2.0, 0.05 + 1e-9);
+  const FloorOfXY level([](double, double) { return 0.0; });
+  EXPECT_EQ(floorEndAlong(straight(0, 6), level, FloorRuleConfig{}).at_m, kInf);
 }
 
 TEST(FloorEndAlong, TheLastFootprintReachesAhead) {

@@ -26,8 +26,8 @@ struct FloorRuleConfig {
   //! ledge, a pit's wall, a step, a platform's side, the first riser of stairs)
   double max_step_m = 0.10;
   //! half the distance between the wheel tracks [m], >= 0: the floor is also sampled along the
-  //! two lines this far left and right of the path (drops and unobserved floor there end it too;
-  //! 0 = the centre line only)
+  //! two lines this far left and right of the path (unobserved floor there, or floor a step
+  //! below or above the centre line's, ends it too; 0 = the centre line only)
   double track_offset_m = 0.3;
   //! the footprint reaches this far ahead of the path's last node [m], >= 0: its floor is
   //! sampled too (half the Husky's length)
@@ -62,8 +62,9 @@ const char* floorEndKindName(FloorEnd::Kind k);
 /// to the end, or that is followed by floor more than max_step_m lower or higher, and where the
 /// floor falls or rises by more than max_step_m between samples. On each wheel track
 /// (track_offset_m either side) it ends at an unknown stretch as on the centre line, and where the
-/// track's floor lies more than max_step_m below the centre line's at the same station (a ledge
-/// beside the path; a track above it is a wall's foot, not counted). The earliest end counts.
+/// track's floor lies more than max_step_m below or above the centre line's at the same station (a
+/// ledge or a low step beside the path; nodes keep the body capsule's 0.45 m from walls, so a
+/// track 0.3 m out stays on the floor by a wall). The earliest end counts.
 /// Non-finite points end the floor there. Throws ConfigError for a bad config.
 FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
                        const FloorRuleConfig& config);
