@@ -89,8 +89,9 @@ TEST(MissionSeeds, TabulatesAndChecksTheTargets) {
   writeMetrics(dir / "seed_2", 0.9, false, 0.91, 1.6);
   Result r = run("mission_seeds", "--tabulate --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(has(r, "| 2 | yes | 0.90 | 60 | no | 91.0 % | 45.5 % | 1.60 | 0.400 % | 1.10 |"))
+  EXPECT_TRUE(has(r, "| 2 | yes | 0.90 | 60 | no | 0 | 91.0 % | 45.5 % | 1.60 | 0.400 % | 1.10 |"))
       << r.output;
+  EXPECT_TRUE(has(r, "| ground robot never fell (0 falls) | 2 / 2 | 2 | met |")) << r.output;
   EXPECT_TRUE(fs::exists(dir / "summary.md"));
   writeMetrics(dir / "seed_3", 3.5, true, 0.5, 1.2);
   r = run("mission_seeds", "--tabulate --out " + dir.string());
