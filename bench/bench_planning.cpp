@@ -350,6 +350,18 @@ void BM_FloorEndAlongPath(benchmark::State& state) {
   }
   state.counters["path_nodes"] = static_cast<double>(path.size());
 }
+// The same path on the centre line only, without the last footprint's reach (the rule before
+// issue 19 sampled only that line): the cost of the two wheel tracks and the reach ahead.
+void BM_FloorEndAlongPathCentreLine(benchmark::State& state) {
+  const me::Path3d path = floorPath();
+  me::FloorRuleConfig c;
+  c.track_offset_m = 0.0;
+  c.reach_ahead_m = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(me::floorEndAlong(path, maps().terrain_fine, c));
+  }
+  state.counters["path_nodes"] = static_cast<double>(path.size());
+}
 void BM_FloorEndAlongPathBaselineFootprints(benchmark::State& state) {
   const me::Path3d path = floorPath();
   for (auto _ : state) {
@@ -362,6 +374,7 @@ void BM_FloorEndAlongPathBaselineFootprints(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FloorEndAlongPath)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FloorEndAlongPathCentreLine)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FloorEndAlongPathBaselineFootprints)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
