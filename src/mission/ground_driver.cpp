@@ -124,8 +124,8 @@ void GroundDriver::step(double dt) {
       if (!stopped) {
         stuck_xy_ = xy_;
         char buf[128];
-        const double drop = check_->dropUnder(next.x(), next.y(), z_, config_.fall_drop_m);
-        if (drop > 0.0) {  // over an edge: on a real robot this is a fall
+        const double drop = check_->refusingDrop(next.x(), next.y(), z_);
+        if (drop > config_.fall_drop_m) {  // over an edge: on a real robot this is a fall
           fallen_ = true;
           ++fall_events_;
           std::snprintf(buf, sizeof(buf),

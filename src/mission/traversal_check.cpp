@@ -50,32 +50,14 @@ bool TraversalCheck::allowed(double x, double y, double z_ref, std::string* why)
   return ok;
 }
 
-double TraversalCheck::dropUnder(double x, double y, double z_ref, double min_drop_m) const {
-  const Reachability::Config& c = config_;
-  const GridGeometry& g = reach_.grid;
-  const double tol = c.max_step_m + c.footprint_radius_m * std::tan(c.max_slope_rad);
-  // The disc and the ring of cells around it whose steps the reachability checks: the Husky is
-  // longer (0.99 m) than its disc is wide, so where that ring drops off its front is over it.
-  const double radius = c.footprint_radius_m + g.resolution_m * std::sqrt(2.0);
-  const int rc = static_cast<int>(std::ceil(radius / g.resolution_m));
-  double deepest = 0.0;
-  for (int j = -rc; j <= rc; ++j) {
-    for (int i = -rc; i <= rc; ++i) {
-      if (std::hypot(i, j) * g.resolution_m > radius) continue;
-      const double px = x + i * g.resolution_m, py = y + j * g.resolution_m;
-      const std::vector<GroundLevel> levels = world_->groundLevels(px, py);
-      if (nearest(levels, z_ref, tol)) continue;  // floor at the robot's level
-      double below = -1.0;                        // the highest floor under z_ref
-      for (const GroundLevel& l : levels) {
-        if (l.z_m < z_ref && (below < 0.0 || z_ref - l.z_m < below)) below = z_ref - l.z_m;
-      }
-      if (below > min_drop_m) deepest = std::max(deepest, below);
-    }
-  }
-  return deepest;
+double TraversalCheck::refusingDrop(double x, double y, double z_ref) const {
+  double drop_m = 0.0;
+  explain(x, y, z_ref, &drop_m);
+  return drop_m;
 }
 
-std::string TraversalCheck::explain(double x, double y, double z_ref) const {
+std::string TraversalCheck::explain(double x, double y, double z_ref, double* drop_m) const {
+  if (drop_m) *drop_m = 0.0;
   const Reachability::Config& c = config_;
   const GridGeometry& g = reach_.grid;
   const int cx = static_cast<int>(std::floor((x - g.origin_m.x()) / g.resolution_m));
@@ -103,6 +85,7 @@ std::string TraversalCheck::explain(double x, double y, double z_ref) const {
       if (levels.empty())
         return fmt("wall or rock under the footprint at (%.2f, %.2f)", p.x(), p.y());
       const GroundLevel* other = nearest(levels, z_ref, 1e9);
+      if (drop_m) *drop_m = std::max(0.0, z_ref - other->z_m);
       return fmt("drop of %.2f m under the footprint at (%.2f, %.2f) (floor at z = %.2f)",
                  z_ref - other->z_m, p.x(), p.y(), other->z_m);
     }
@@ -130,6 +113,7 @@ std::string TraversalCheck::explain(double x, double y, double z_ref) const {
       if (usable.empty()) return fmt("wall at (%.2f, %.2f)", nx, ny);
       const GroundLevel* o = nearest(usable, f->z_m, 1e9);
       const double step = o->z_m - f->z_m;
+      if (drop_m && step < 0.0) *drop_m = -step;
       return fmt(step > 0 ? "step up of %.2f m > %.2f m at (%.2f, %.2f)"
                           : "step down of %.2f m > %.2f m at (%.2f, %.2f)",
                  std::abs(step), c.max_step_m, nx, ny);

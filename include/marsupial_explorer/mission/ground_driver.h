@@ -28,8 +28,8 @@ struct GroundDriverConfig {
   double turn_in_place_rad = 0.7;  //!< larger heading errors turn on the spot, (0, pi]
   double heading_gain = 2.0;       //!< angular speed per rad of heading error [1/s], > 0
   double max_substep_m = 0.05;     //!< translation checked per sub-step [m], > 0
-  //! a refused move whose footprint would hang over a floor more than this lower is a fall (a
-  //! real robot would go over the edge), not merely stuck [m], > 0
+  //! a move refused because the floor under the footprint (or a step to a neighbouring cell) falls
+  //! by more than this is a fall (a real robot would go over the edge), not merely stuck [m], > 0
   double fall_drop_m = 0.3;
   void validate() const;
 };

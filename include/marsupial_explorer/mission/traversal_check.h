@@ -24,12 +24,12 @@ class TraversalCheck {
   /// True when the footprint centred at (x, y) on the floor within level_tolerance_m() of z_ref_m
   /// is reachable. Otherwise *why (if given) names the reason.
   bool allowed(double x_m, double y_m, double z_ref_m, std::string* why = nullptr) const;
-  /// The reason (x, y) near z_ref is not drivable: the first broken limit under the footprint.
-  std::string explain(double x_m, double y_m, double z_ref_m) const;
-  /// The deepest drop under the footprint disc at (x, y), or the ring of cells around it whose
-  /// steps the reachability checks, from the floor at z_ref: a cell with no floor near z_ref but
-  /// one more than min_drop_m below it (a ledge, a pit). 0 when none is deeper [m].
-  double dropUnder(double x_m, double y_m, double z_ref_m, double min_drop_m) const;
+  /// The reason (x, y) near z_ref is not drivable: the first broken limit under the footprint,
+  /// nearest cell first. `drop_m` (if given): how far the floor falls there when that limit is a
+  /// drop under the footprint or a step down to a neighbouring cell, else 0 [m].
+  std::string explain(double x_m, double y_m, double z_ref_m, double* drop_m = nullptr) const;
+  /// The drop that refuses a footprint at (x, y): explain()'s drop_m [m] (0: another limit).
+  double refusingDrop(double x_m, double y_m, double z_ref_m) const;
 
   const ReachabilityMap& reachability() const { return reach_; }
   const Reachability::Config& config() const { return config_; }
