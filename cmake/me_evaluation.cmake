@@ -67,4 +67,6 @@ if(CATKIN_ENABLE_TESTING AND TARGET mission_sim_node AND TARGET mission_evaluato
    TARGET graph_planner_node)
   add_rostest(test/mission/short_mission.test)
   add_rostest(test/mission/drop_mission.test)
+  add_rostest(test/mission/gen_drop_mission.test)
+  add_rostest(test/mission/gen_open_mission.test)
 endif()

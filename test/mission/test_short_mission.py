@@ -3,7 +3,9 @@
 stairs_short, drop_mission.test on drop_cavern): the deployment zone within 2 m of the true
 barrier, one accepted handoff of a graph far smaller than the map, the Husky never stuck and
 never driven over a drop (0 falls), and the drone exploring the region beyond the barrier
-(~min_region_fraction of it; ~combined_gain: both robots together more than the Husky alone)."""
+(~min_region_fraction of it; ~combined_gain: both robots together more than the Husky alone).
+With ~expect_deployment false (gen_open_mission.test, a world without a barrier): no zone, and
+the Husky never stuck and never driven over a drop."""
 import json
 import os
 import time
@@ -32,12 +34,15 @@ class ShortMission(unittest.TestCase):
         summary = json.dumps({"deployment": d, "handoff": h, "coverage": c, "ground": m["ground"],
                               "realtime_factor": m["realtime_factor"]}, indent=1)
         rospy.loginfo("short mission metrics: %s", summary)
+        self.assertFalse(m["ground"]["stuck"], summary)
+        self.assertEqual(m["ground"]["falls"], 0, summary)
+        if not rospy.get_param("~expect_deployment", True):
+            self.assertFalse(d["declared"], summary)
+            return
         self.assertTrue(d["declared"], summary)
         self.assertLessEqual(d["distance_to_barrier_m"], 2.0, summary)
         self.assertTrue(h["accepted"], summary)
         self.assertLessEqual(h["payload_to_map_ratio"], 0.02, summary)
-        self.assertFalse(m["ground"]["stuck"], summary)
-        self.assertEqual(m["ground"]["falls"], 0, summary)
         # stairs_short: the drone flies for about two minutes, most of the stairwell and gallery.
         self.assertGreaterEqual(c["deployment_region_fraction"],
                                 rospy.get_param("~min_region_fraction", 0.5), summary)
