@@ -12,8 +12,8 @@ limits:
   max_edges: 20000
   max_abs_coordinate_m: 10000.0
 colocalizer:                  # ScanColocalizer (docs/graph_handoff_node.md, docs/benchmarks.md)
-  # Chosen on the simulated two-robot scans (test_colocalize_sim, 20 cases in tunnel_junction and
-  # stairs_gallery): the two robots see the tunnel from different heights and poses, so the
+  # Chosen on simulated two-robot scans (test_colocalize_sim, 20 cases in two shipped worlds,
+  # docs/graph_handoff_node.md): the two robots see the tunnel from different heights and poses, so the
   # features must be finer and the matches not mutual, and the point-to-point RMSE of two
   # different samplings is only below accept_rmse_m on a 0.2 m grid (0.4 m: 0.15-0.18 m when
   # aligned). With the core defaults (1.0 / 2.0 / 3.5 m, mutual, 0.4 m) 5 of 20 passed.

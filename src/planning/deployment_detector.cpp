@@ -177,8 +177,8 @@ bool DeploymentDetector::tryExplore(const std::vector<EvaluatedPath>& paths,
   // The confident paths and the approach the robot is on (its path still ends at the goal it
   // followed last cycle) compete on utility; another approach is taken only when neither exists.
   // So the robot does not turn towards an unobserved barrier while it can drive on, and it does
-  // not leave an approach for the first confident path elsewhere (in stairs_gallery, the pit
-  // branch behind the Husky while it drove to look at the stairs).
+  // not leave an approach for the first confident path elsewhere (a side branch behind the robot
+  // while it drives to look at a barrier ahead; docs/planner_tuning.md has the run).
   bool found = false;
   bool found_approach = false;
   DecisionResult candidate;
@@ -225,7 +225,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     const std::size_t zone = lastMappedBeforeBarrier(p, critical, config_);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
-    // e.g. a wall's column at a distance (a false zone in tunnel_junction's hub). The robot
+    // e.g. a wall's column seen at a distance across a wide junction (a false zone). The robot
     // approaches it to look (approachCandidate, or a confident path's drivable part), unless it
     // is as near as it can get.
     if (mustApproach(p, critical, zone)) continue;

@@ -33,24 +33,29 @@ const char* floorEndKindName(FloorEnd::Kind k) {
 
 namespace {
 
-/// The floor along one line (the centre line or a wheel track), fed sample by sample.
+/// The floor along one line, fed sample by sample. The centre line compares each sample with its
+/// own last known one; a wheel track compares it with the centre line's floor at the same
+/// station (a ledge or a low step beside the path). Unknown stretches are judged alike on both.
 class FloorLine {
  public:
-  FloorLine(const FloorRuleConfig& c, bool rises_end_it) : c_(c), rises_(rises_end_it) {}
+  FloorLine(const FloorRuleConfig& c, bool against_itself) : c_(c), own_(against_itself) {}
 
-  /// The floor's end at this sample (path length s, floor height h), if it ends here.
-  std::optional<FloorEnd> sample(double s, const std::optional<double>& h) {
+  /// The floor's end at this sample (path length s, floor height h; `centre`: the centre line's
+  /// floor there, used by a track), if it ends here.
+  std::optional<FloorEnd> sample(double s, const std::optional<double>& h,
+                                 const std::optional<double>& centre = std::nullopt) {
     if (!h) {
       if (!last_) return std::nullopt;  // not yet on seen floor
       if (!gap_start_) gap_start_ = s;
       if (s - *gap_start_ > c_.max_gap_m) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
       return std::nullopt;
     }
-    if (last_) {
-      const double change = *h - *last_;
+    const std::optional<double> reference = own_ ? last_ : centre;
+    if (reference) {
+      const double change = *h - *reference;
       const double at = gap_start_ ? *gap_start_ : s;
       if (change < -c_.max_step_m) return end(at, FloorEnd::Kind::kDrop);
-      if (rises_ && change > c_.max_step_m) return end(at, FloorEnd::Kind::kRise);
+      if (change > c_.max_step_m) return end(at, FloorEnd::Kind::kRise);
     }
     last_ = h;
     gap_start_.reset();
@@ -70,7 +75,7 @@ class FloorLine {
     return e;
   }
   const FloorRuleConfig& c_;
-  bool rises_;
+  bool own_;
   std::optional<double> last_;       // height of the last known sample
   std::optional<double> gap_start_;  // path length where the current unknown stretch began
 };
@@ -82,44 +87,6 @@ Vec3d leftOf(const Vec3d& a, const Vec3d& b) {
   return n > 1e-9 ? Vec3d(-d.y() / n, d.x() / n, 0.0) : Vec3d::Zero();
 }
 
-/// A wheel track: its floor must be observed (gaps as on the centre line) and within the step
-/// limit of the centre line's floor at the same station (else the footprint would hang over a
-/// ledge beside the path, or a wheel climb a step beside it).
-class TrackLine {
- public:
-  explicit TrackLine(const FloorRuleConfig& c) : c_(c) {}
-  std::optional<FloorEnd> sample(double s, const std::optional<double>& h,
-                                 const std::optional<double>& centre) {
-    if (!h) {
-      if (!seen_) return std::nullopt;
-      if (!gap_start_) gap_start_ = s;
-      if (s - *gap_start_ > c_.max_gap_m) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
-      return std::nullopt;
-    }
-    const double at = gap_start_ ? *gap_start_ : s;
-    seen_ = true;
-    gap_start_.reset();
-    if (centre && *centre - *h > c_.max_step_m) return end(at, FloorEnd::Kind::kDrop);
-    if (centre && *h - *centre > c_.max_step_m) return end(at, FloorEnd::Kind::kRise);
-    return std::nullopt;
-  }
-  std::optional<FloorEnd> finish() const {
-    if (gap_start_) return end(*gap_start_, FloorEnd::Kind::kUnobserved);
-    return std::nullopt;
-  }
-
- private:
-  static FloorEnd end(double at, FloorEnd::Kind kind) {
-    FloorEnd e;
-    e.at_m = at;
-    e.kind = kind;
-    return e;
-  }
-  const FloorRuleConfig& c_;
-  bool seen_ = false;
-  std::optional<double> gap_start_;
-};
-
 }  // namespace
 
 FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
@@ -127,14 +94,14 @@ FloorEnd floorEndAlong(const Path3d& path, const TerrainMap& terrain,
   config.validate();
   FloorLine centre(config, true);
   const bool tracks = config.track_offset_m > 0.0;
-  TrackLine left(config), right(config);
+  FloorLine left(config, false), right(config, false);
   const auto at = [&](const Vec3d& p) { return terrain.groundHeight(p.x(), p.y(), p.z()); };
   // One station: the centre line's floor, then the tracks' against it; the earliest end counts.
   const auto station = [&](double s, const Vec3d& p, const Vec3d& side) -> std::optional<FloorEnd> {
     const std::optional<double> hc = at(p);
     std::optional<FloorEnd> e = centre.sample(s, hc);
     if (tracks) {
-      for (auto [line, sign] : {std::pair<TrackLine*, double>{&left, 1.0}, {&right, -1.0}}) {
+      for (auto [line, sign] : {std::pair<FloorLine*, double>{&left, 1.0}, {&right, -1.0}}) {
         const std::optional<FloorEnd> t =
             line->sample(s, at(p + side * (sign * config.track_offset_m)), hc);
         if (t && (!e || t->at_m < e->at_m)) e = t;
