@@ -44,6 +44,7 @@ void DeploymentDetector::reset() {
   current_ = pending_ = Decision::kNoPath;
   pending_cycles_ = 0;
   commitment_.goal.reset();
+  held_path_.reset();
 }
 
 namespace {
@@ -288,6 +289,12 @@ DecisionResult DeploymentDetector::decideOnce(const std::vector<EvaluatedPath>& 
 
 DecisionResult DeploymentDetector::update(const std::vector<EvaluatedPath>& paths) {
   DecisionResult r = updateDecision(paths);
+  if (r.decision == Decision::kDeploy && !r.held && r.path_index < paths.size()) {
+    held_path_ = paths[r.path_index];
+    held_decision_ = r;
+  } else if (r.decision != Decision::kDeploy) {
+    held_path_.reset();
+  }
   if (r.decision == Decision::kExplore && r.path_index < paths.size() &&
       !paths[r.path_index].positions.empty()) {
     commitment_.goal = paths[r.path_index].positions.back();
@@ -301,6 +308,16 @@ std::string DeploymentDetector::pendingText() const {
 }
 
 DecisionResult DeploymentDetector::updateDecision(const std::vector<EvaluatedPath>& paths) {
+  // A deployment in force is not refuted by a cycle without a single candidate path: near the
+  // barrier the frontiers past it come and go with G_L's samples (held-out world 2001: a zone at
+  // the foot of stairs declared, dropped in the next cycle for "no candidate paths", the robot
+  // sent to reposition, 13 times in 190 s). The robot drives on to the zone along its path.
+  if (paths.empty() && current_ == Decision::kDeploy && held_path_) {
+    DecisionResult held = held_decision_;
+    held.held = true;
+    held.reason = "deployment held (no candidate paths this cycle): " + held_decision_.reason;
+    return held;
+  }
   const DecisionResult raw = decideOnce(paths);
   // A cycle without a single candidate path neither confirms nor refutes a deployment waiting for
   // its cycles: at a pit's rim the paths over it come and go with G_L's samples, and a robot

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace me {
 
@@ -58,26 +60,33 @@ std::size_t GlobalGraph::seed(const NavigationGraph& unified) {
   return frontiers_.size() - before;
 }
 
-void GlobalGraph::addFrontiers(const std::vector<GraphNode>& frontiers) {
-  for (const GraphNode& f : frontiers) {
-    const auto near = nearestTrajectoryNode(f.position);
-    if (!near || (trajectory_[*near].position - f.position).norm() > config_.link_radius_m) {
-      continue;
-    }
-    auto same = std::find_if(frontiers_.begin(), frontiers_.end(), [&](const GraphNode& k) {
-      return (k.position - f.position).norm() < config_.frontier_merge_radius_m;
+void GlobalGraph::addFrontiers(const std::vector<GraphNode>& frontiers,
+                               const std::vector<std::vector<GraphNode>>& routes) {
+  for (std::size_t i = 0; i < frontiers.size(); ++i) {
+    const GraphNode& f = frontiers[i];
+    if (!f.position.allFinite()) continue;
+    Kept kept{f, i < routes.size() ? routes[i] : std::vector<GraphNode>{}};
+    kept.node.is_frontier = true;
+    for (auto& r : kept.route) r.is_frontier = false;
+    const bool finite = std::all_of(kept.route.begin(), kept.route.end(),
+                                    [](const GraphNode& r) { return r.position.allFinite(); });
+    if (!finite) continue;
+    // The way in: the route's first node (where the robot stood), or the frontier itself.
+    const Vec3d& entry = kept.route.empty() ? f.position : kept.route.front().position;
+    const auto near = nearestTrajectoryNode(entry);
+    if (!near || (trajectory_[*near].position - entry).norm() > config_.link_radius_m) continue;
+    auto same = std::find_if(frontiers_.begin(), frontiers_.end(), [&](const Kept& k) {
+      return (k.node.position - f.position).norm() < config_.frontier_merge_radius_m;
     });
     if (same == frontiers_.end()) {
-      frontiers_.push_back(f);
-      frontiers_.back().is_frontier = true;
-    } else if (f.volumetric_gain > same->volumetric_gain) {
-      *same = f;
-      same->is_frontier = true;
+      frontiers_.push_back(std::move(kept));
+    } else if (f.volumetric_gain > same->node.volumetric_gain) {
+      *same = std::move(kept);
     }
   }
   if (frontiers_.size() > config_.max_frontiers) {
-    std::sort(frontiers_.begin(), frontiers_.end(), [](const GraphNode& a, const GraphNode& b) {
-      return a.volumetric_gain > b.volumetric_gain;
+    std::stable_sort(frontiers_.begin(), frontiers_.end(), [](const Kept& a, const Kept& b) {
+      return a.node.volumetric_gain > b.node.volumetric_gain;
     });
     frontiers_.resize(config_.max_frontiers);
   }
@@ -85,24 +94,51 @@ void GlobalGraph::addFrontiers(const std::vector<GraphNode>& frontiers) {
 
 std::size_t GlobalGraph::revalidate(const std::function<double(const GraphNode&)>& gain) {
   const std::size_t before = frontiers_.size();
-  for (auto& f : frontiers_) f.volumetric_gain = static_cast<float>(gain(f));
-  frontiers_.erase(
-      std::remove_if(frontiers_.begin(), frontiers_.end(),
-                     [&](const GraphNode& f) { return !(f.volumetric_gain > config_.phi_min); }),
-      frontiers_.end());
+  for (auto& f : frontiers_) f.node.volumetric_gain = static_cast<float>(gain(f.node));
+  frontiers_.erase(std::remove_if(frontiers_.begin(), frontiers_.end(),
+                                  [&](const Kept& f) {
+                                    return !(f.node.volumetric_gain > config_.phi_min);
+                                  }),
+                   frontiers_.end());
   return before - frontiers_.size();
 }
 
-IndexedGraph GlobalGraph::graph() const {
+std::vector<GraphNode> GlobalGraph::frontiers() const {
+  std::vector<GraphNode> out;
+  out.reserve(frontiers_.size());
+  for (const auto& f : frontiers_) out.push_back(f.node);
+  return out;
+}
+
+IndexedGraph GlobalGraph::graph() const { return graph(nullptr); }
+
+IndexedGraph GlobalGraph::graph(std::vector<std::size_t>* frontier_index) const {
   IndexedGraph g;
   for (const auto& t : trajectory_) {
     const std::size_t i = g.addNode(t);
     if (i > 0) g.addEdge(i - 1, i);
   }
+  // Routes found in one cycle share their first nodes (the same ids): each such node once, each
+  // edge once.
+  std::unordered_map<NodeId, std::size_t> route_node;
+  std::unordered_set<std::uint64_t> edges;
+  auto link = [&](std::size_t a, std::size_t b) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+    if (a != b && edges.insert(key).second) g.addEdge(a, b);
+  };
+  if (frontier_index) frontier_index->clear();
   for (const auto& f : frontiers_) {
-    const std::size_t i = g.addNode(f);
-    const auto near = nearestTrajectoryNode(f.position);
-    if (near) g.addEdge(*near, i);
+    const Vec3d& entry = f.route.empty() ? f.node.position : f.route.front().position;
+    std::optional<std::size_t> prev = nearestTrajectoryNode(entry);
+    for (const GraphNode& r : f.route) {
+      const auto [it, added] = route_node.emplace(r.id, g.nodes.size());
+      if (added) g.addNode(r);
+      if (prev) link(*prev, it->second);
+      prev = it->second;
+    }
+    const std::size_t i = g.addNode(f.node);
+    if (prev) link(*prev, i);
+    if (frontier_index) frontier_index->push_back(i);
   }
   return g;
 }
@@ -112,12 +148,12 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
                                                      const GoalCommitment& commitment) const {
   const auto nearest = nearestTrajectoryNode(from);
   if (!nearest || frontiers_.empty()) return std::nullopt;
-  IndexedGraph g = graph();
+  std::vector<std::size_t> frontier_index;
+  IndexedGraph g = graph(&frontier_index);
   // The robot joins every trajectory node about as near as the nearest one, so the way out does
   // not first go back to whichever node happens to be nearest (which changes as it moves).
   const double join_m =
       (trajectory_[*nearest].position - from).norm() + 2.0 * config_.trajectory_spacing_m;
-  const std::size_t frontier_end = g.nodes.size();
   GraphNode start;
   start.position = from;
   const std::size_t s = g.addNode(start);
@@ -127,7 +163,7 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
   const ShortestPathTree tree = shortestPaths(g.graph, s);
   std::optional<std::size_t> best;
   double best_u = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = trajectory_.size(); i < frontier_end; ++i) {
+  for (std::size_t i : frontier_index) {
     if (!tree.reachable(i)) continue;
     const double u = g.nodes[i].volumetric_gain - w_length * tree.distance[i] +
                      commitment.bonusFor(g.nodes[i].position);

@@ -201,17 +201,28 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
 }
 
 void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const TerrainMap* terrain,
-                                            const VolumetricMap& volume, PlanResult* r) {
+                                            const VolumetricMap& volume,
+                                            const ShortestPathTree& local_tree, PlanResult* r) {
   global_.addRobotPosition(robot.position, &next_node_id_);
   global_.revalidate([&](const GraphNode& n) {
     return insideAny(keepOuts(), n.position) ? -std::numeric_limits<double>::infinity()
-                                             : gains_.gain(n.position, n.yaw, volume);
+                                             : nodeGain(n, terrain, volume);
   });
+  // Each local frontier with the local graph's route to it: a frontier far down a tunnel stays
+  // reachable after the robot has driven elsewhere. One the local graph does not reach is kept
+  // only near the trajectory (GlobalGraph::addFrontiers).
   std::vector<GraphNode> frontiers;
-  for (const auto& n : r->local.nodes) {
-    if (n.is_frontier) frontiers.push_back(n);
+  std::vector<std::vector<GraphNode>> routes;
+  for (std::size_t i = 1; i < r->local.nodes.size(); ++i) {
+    const GraphNode& n = r->local.nodes[i];
+    if (!n.is_frontier) continue;
+    frontiers.push_back(n);
+    routes.emplace_back();
+    if (!local_tree.reachable(i)) continue;
+    const std::vector<std::size_t> path = local_tree.pathTo(i);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) routes.back().push_back(r->local.nodes[path[k]]);
   }
-  global_.addFrontiers(frontiers);
+  global_.addFrontiers(frontiers, routes);
   switch (r->decision.decision) {
     case Decision::kExplore:
       r->status = PlannerStatus::kExploring;
@@ -332,6 +343,13 @@ double HierarchicalPlanner::edgeViewGain(const GraphNode& node, const TerrainMap
   return gains_.gain(ahead, node.yaw, volume, config_.beyond_floor_pitch_rad);
 }
 
+double HierarchicalPlanner::nodeGain(const GraphNode& node, const TerrainMap* terrain,
+                                     const VolumetricMap& volume) {
+  const double view = gains_.gain(node.position, node.yaw, volume);
+  if (config_.mode != PlannerMode::kGround || terrain == nullptr) return view;
+  return std::max(view, edgeViewGain(node, *terrain, volume));
+}
+
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
                                      const VolumetricMap& volume) {
   const ScopedTimer total(nullptr);
@@ -346,11 +364,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   std::vector<std::size_t> frontiers;
   for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
     GraphNode& node = r.local.nodes[i];
-    node.volumetric_gain = static_cast<float>(gains_.gain(node.position, node.yaw, volume));
-    if (i != 0 && config_.mode == PlannerMode::kGround) {
-      node.volumetric_gain = static_cast<float>(
-          std::max<double>(node.volumetric_gain, edgeViewGain(node, *terrain, volume)));
-    }
+    node.volumetric_gain = static_cast<float>(
+        i == 0 ? gains_.gain(node.position, node.yaw, volume) : nodeGain(node, terrain, volume));
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
   }
   r.timing.gains_s = secondsSince(gain_timer);
@@ -423,6 +438,10 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   r.timing.confidence_s = secondsSince(confidence_timer);
 
   r.decision = detector_.update(r.paths);
+  if (r.decision.held && detector_.heldPath() != nullptr) {
+    r.paths.push_back(*detector_.heldPath());  // the deployment in force, from an earlier cycle
+    r.decision.path_index = r.paths.size() - 1;
+  }
   if (r.decision.decision == Decision::kDeploy) {
     if (!zone_id_) zone_id_ = ZoneId(next_zone_id_++);
     const EvaluatedPath& p = r.paths[r.decision.path_index];
@@ -440,7 +459,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   } else {
     zone_id_.reset();
   }
-  updateGlobalGraph(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr, volume, &r);
+  updateGlobalGraph(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr, volume, tree,
+                    &r);
   r.timing.total_s = secondsSince(total);
   return r;
 }

@@ -344,6 +344,37 @@ TEST_F(DetectorTest, HysteresisNeedsConsecutiveCyclesToSwitch) {
   EXPECT_EQ(b.current(), Decision::kExplore);
 }
 
+// A deployment in force holds through cycles without a single candidate path (held-out world 2001:
+// at the foot of the stairs the zone was dropped for "no candidate paths" and the robot sent to
+// reposition, 13 times): the robot drives on to its zone along the path it was declared on.
+TEST_F(DetectorTest, ADeploymentHoldsThroughCyclesWithoutCandidatePaths) {
+  DeploymentDetectorConfig dc;
+  const auto blocked = makePath(10, {0.95, 0.95, 0.2, 0.9}, 0.8, eval_);
+  DeploymentDetector d(dc);
+  for (int i = 0; i < 3; ++i) d.update({blocked});
+  ASSERT_EQ(d.current(), Decision::kDeploy);
+  ASSERT_NE(d.heldPath(), nullptr);
+  for (int i = 0; i < 5; ++i) {
+    const auto gap = d.update({});
+    EXPECT_EQ(gap.decision, Decision::kDeploy) << gap.reason;
+    EXPECT_TRUE(gap.held);
+    EXPECT_EQ(gap.barrier_index, 1u);  // the zone before the critical node, as declared
+    EXPECT_NE(gap.reason.find("deployment held (no candidate paths this cycle)"), std::string::npos)
+        << gap.reason;
+    ASSERT_NE(d.heldPath(), nullptr);
+    EXPECT_EQ(d.heldPath()->node_ids, blocked.node_ids);
+  }
+  // Paths again: the deployment is this cycle's, not a held one.
+  const auto again = d.update({blocked});
+  EXPECT_EQ(again.decision, Decision::kDeploy);
+  EXPECT_FALSE(again.held);
+  // A cycle whose paths support nothing refutes it at once, and nothing is held any more.
+  const auto none = d.update({makePath(20, {0.2, 0.2}, 0.1, eval_)});
+  EXPECT_EQ(none.decision, Decision::kNoPath);
+  EXPECT_EQ(d.heldPath(), nullptr);
+  EXPECT_EQ(d.update({}).decision, Decision::kNoPath);
+}
+
 // Two frontiers of about the same utility: the one followed last cycle keeps being chosen.
 TEST_F(DetectorTest, StaysWithTheGoalItFollowedLastCycle) {
   DeploymentDetectorConfig dc;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
@@ -73,6 +74,75 @@ TEST(GlobalGraph, RepositioningPathFollowsTheTrajectoryToTheBestFrontier) {
   ASSERT_TRUE(near.has_value());
   EXPECT_EQ(ids.back(), NodeId(100));
   EXPECT_FALSE(GlobalGraph(GlobalGraphConfig{}).repositioningPath(Vec3d::Zero(), 0.1));
+}
+
+GraphNode routeNode(std::uint64_t id, const Vec3d& p) {
+  GraphNode n;
+  n.id = NodeId(id);
+  n.position = p;
+  return n;
+}
+
+// Issue 19, held-out world 2001: the frontiers at the foot of the stairs, seen 7-9 m from the
+// junction the robot drove through, were dropped (no trajectory node within link_radius_m); the
+// robot explored a dead-end branch and stopped as "complete". A frontier keeps the local graph's
+// route to it, and the repositioning path follows that route.
+TEST(GlobalGraph, AFrontierSeenFarDownATunnelIsReachedByItsRoute) {
+  GlobalGraph g(GlobalGraphConfig{});
+  std::uint64_t next = 1;
+  for (int x = 0; x <= 3; ++x) g.addRobotPosition(Vec3d(x, 0, 0), &next);
+  // From (3, 0) the local graph reaches a frontier 12 m up a tunnel along +y.
+  std::vector<GraphNode> route;
+  for (int y = 0; y < 12; y += 2) route.push_back(routeNode(500 + y, Vec3d(3, y, 0)));
+  // A second frontier of the same cycle shares the route's first nodes (the same ids).
+  std::vector<GraphNode> side(route.begin(), route.begin() + 3);
+  side.push_back(routeNode(600, Vec3d(5, 4, 0)));
+  g.addFrontiers({frontier(100, Vec3d(3, 12, 0), 0.9f), frontier(101, Vec3d(7, 4, 0), 0.8f),
+                  frontier(102, Vec3d(3, -12, 0), 0.95f)},
+                 {route, side, {}});
+  // 102 has no route and is far from the trajectory: no known way to it.
+  ASSERT_EQ(g.frontiers().size(), 2u);
+  EXPECT_EQ(g.frontiers()[0].id, NodeId(100));
+  const IndexedGraph graph = g.graph();
+  EXPECT_EQ(graph.nodes.size(), 4u + 6u + 1u + 2u);  // shared route nodes once
+  // The robot drove on, away along -x; the way back to 100 is along the trajectory, then the route.
+  for (int x = 3; x >= -10; --x) g.addRobotPosition(Vec3d(x, -0.5, 0), &next);
+  std::vector<NodeId> ids;
+  const auto path = g.repositioningPath(Vec3d(-10, -0.5, 0), 0.001, &ids);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_TRUE(path->back().isApprox(Vec3d(3, 12, 0)));
+  EXPECT_EQ(ids.back(), NodeId(100));
+  for (int y = 2; y < 12; y += 2) {
+    EXPECT_NE(std::find(ids.begin(), ids.end(), NodeId(500 + y)), ids.end()) << "route node " << y;
+  }
+  for (std::size_t k = 1; k < path->size(); ++k) {
+    EXPECT_LE(((*path)[k] - (*path)[k - 1]).norm(), 2.5) << "a step off the route at " << k;
+  }
+  // Re-found with a higher gain from elsewhere, the frontier takes the new route.
+  g.addFrontiers({frontier(103, Vec3d(3.5, 12, 0), 0.99f)},
+                 {{routeNode(700, Vec3d(-10, -0.5, 0)), routeNode(701, Vec3d(-3, 12, 0))}});
+  ASSERT_EQ(g.frontiers().size(), 2u);
+  EXPECT_EQ(g.frontiers()[0].id, NodeId(103));
+  const auto again = g.repositioningPath(Vec3d(-10, -0.5, 0), 0.001, &ids);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_NE(std::find(ids.begin(), ids.end(), NodeId(701)), ids.end());
+}
+
+// In the planner: a frontier at the edge of the local box, farther than link_radius_m from the
+// only trajectory node, is kept as a global frontier.
+TEST(GlobalGraph, ThePlannerKeepsFrontiersFarFromTheTrajectory) {
+  test::CorridorWorld w;
+  w.corridors = {test::Box2{-2, 30, -1.5, 1.5}};
+  HierarchicalPlannerConfig c;
+  c.local_graph.half_extent_xy_m = 10.0;
+  c.local_graph.half_extent_z_m = 1.0;
+  c.local_graph.max_nodes = 300;
+  c.gain.sensor_range_m = 6.0;
+  HierarchicalPlanner planner(c);
+  planner.plan(PlanarPose{Vec3d(0, 0, 0.1), 0.0}, &w, w);
+  double farthest = 0.0;
+  for (const auto& f : planner.globalGraph().frontiers()) farthest = std::max(farthest, f.position.x());
+  EXPECT_GT(farthest, c.global_graph.link_radius_m + 1.0);
 }
 
 TEST(UnifiedGraph, IsWellFormedConnectedAndHoldsPathAndGlobalFrontiers) {

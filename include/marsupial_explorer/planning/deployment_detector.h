@@ -11,6 +11,7 @@
 #include "marsupial_explorer/planning/goal_commitment.h"
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,9 @@ struct DecisionResult {
   std::size_t follow_end = 0;
   bool approach = false;  //!< kExplore along a penalized path towards its unobserved barrier
   std::vector<NodeId> frontiers_beyond;  //!< kDeploy: frontier nodes past the barrier
+  //! kDeploy: the deployment in force, held through a cycle without candidate paths; path_index
+  //! refers to DeploymentDetector::heldPath(), not to this cycle's paths
+  bool held = false;
   double utility = 0.0;
   std::string reason;
 };
@@ -104,6 +108,8 @@ class DeploymentDetector {
   Decision current() const { return current_; }
   /// The goal followed after the last update (the chosen explore path's end), with the bonus.
   const GoalCommitment& commitment() const { return commitment_; }
+  /// The path of the deployment in force (the last one decided), or nullptr.
+  const EvaluatedPath* heldPath() const { return held_path_ ? &*held_path_ : nullptr; }
   /// Another goal to stay with (e.g. a repositioning target), or none.
   void commitTo(const std::optional<Vec3d>& goal) { commitment_.goal = goal; }
   void reset();
@@ -132,6 +138,8 @@ class DeploymentDetector {
   Decision pending_ = Decision::kNoPath;
   int pending_cycles_ = 0;
   GoalCommitment commitment_;
+  std::optional<EvaluatedPath> held_path_;  //!< the deployment in force: its path and decision
+  DecisionResult held_decision_;
 };
 
 }  // namespace me

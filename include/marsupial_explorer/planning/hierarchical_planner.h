@@ -103,8 +103,11 @@ class HierarchicalPlanner {
   IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
                              const TerrainMap* terrain, const VolumetricMap& volume,
                              std::vector<std::size_t>* pw_frontiers);
+  /// Keeps this cycle's local frontiers (with their routes in `local_tree`) and re-evaluates the
+  /// kept ones; decides a repositioning when no local path is left.
   void updateGlobalGraph(const PlanarPose& robot, const TerrainMap* terrain,
-                         const VolumetricMap& volume, PlanResult* r);
+                         const VolumetricMap& volume, const ShortestPathTree& local_tree,
+                         PlanResult* r);
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
   /// The G_PW path `path` (root first) as a candidate path in `candidate` (shared G_PW nodes
@@ -139,6 +142,9 @@ class HierarchicalPlanner {
   /// where the node is at no edge.
   double edgeViewGain(const GraphNode& node, const TerrainMap& terrain,
                       const VolumetricMap& volume);
+  /// Φ of a node, local or kept: its view, or for a ground node at a floor's edge the view past
+  /// it if larger. One function, so a kept frontier is re-evaluated as it was found.
+  double nodeGain(const GraphNode& node, const TerrainMap* terrain, const VolumetricMap& volume);
   FootprintTrav footprintTrav(const PlanarPose& pose, const TerrainMap& terrain,
                               const VolumetricMap& volume);
 
