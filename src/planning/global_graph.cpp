@@ -95,11 +95,10 @@ void GlobalGraph::addFrontiers(const std::vector<GraphNode>& frontiers,
 std::size_t GlobalGraph::revalidate(const std::function<double(const GraphNode&)>& gain) {
   const std::size_t before = frontiers_.size();
   for (auto& f : frontiers_) f.node.volumetric_gain = static_cast<float>(gain(f.node));
-  frontiers_.erase(std::remove_if(frontiers_.begin(), frontiers_.end(),
-                                  [&](const Kept& f) {
-                                    return !(f.node.volumetric_gain > config_.phi_min);
-                                  }),
-                   frontiers_.end());
+  frontiers_.erase(
+      std::remove_if(frontiers_.begin(), frontiers_.end(),
+                     [&](const Kept& f) { return !(f.node.volumetric_gain > config_.phi_min); }),
+      frontiers_.end());
   return before - frontiers_.size();
 }
 

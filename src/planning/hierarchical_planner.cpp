@@ -220,7 +220,8 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Terra
     routes.emplace_back();
     if (!local_tree.reachable(i)) continue;
     const std::vector<std::size_t> path = local_tree.pathTo(i);
-    for (std::size_t k = 0; k + 1 < path.size(); ++k) routes.back().push_back(r->local.nodes[path[k]]);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k)
+      routes.back().push_back(r->local.nodes[path[k]]);
   }
   global_.addFrontiers(frontiers, routes);
   switch (r->decision.decision) {
@@ -364,8 +365,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   std::vector<std::size_t> frontiers;
   for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
     GraphNode& node = r.local.nodes[i];
-    node.volumetric_gain = static_cast<float>(
-        i == 0 ? gains_.gain(node.position, node.yaw, volume) : nodeGain(node, terrain, volume));
+    node.volumetric_gain = static_cast<float>(i == 0 ? gains_.gain(node.position, node.yaw, volume)
+                                                     : nodeGain(node, terrain, volume));
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
   }
   r.timing.gains_s = secondsSince(gain_timer);

@@ -141,7 +141,8 @@ TEST(GlobalGraph, ThePlannerKeepsFrontiersFarFromTheTrajectory) {
   HierarchicalPlanner planner(c);
   planner.plan(PlanarPose{Vec3d(0, 0, 0.1), 0.0}, &w, w);
   double farthest = 0.0;
-  for (const auto& f : planner.globalGraph().frontiers()) farthest = std::max(farthest, f.position.x());
+  for (const auto& f : planner.globalGraph().frontiers())
+    farthest = std::max(farthest, f.position.x());
   EXPECT_GT(farthest, c.global_graph.link_radius_m + 1.0);
 }
 

@@ -20,7 +20,7 @@ namespace me {
 struct GlobalGraphConfig {
   double trajectory_spacing_m = 1.0;     //!< a new trajectory node every this far [m]
   double frontier_merge_radius_m = 1.5;  //!< a frontier this close to a kept one is the same [m]
-  double phi_min = 0.35;            //!< frontiers whose re-evaluated gain is <= this are dropped
+  double phi_min = 0.35;       //!< frontiers whose re-evaluated gain is <= this are dropped
   double link_radius_m = 4.0;  //!< a frontier without a route links to trajectory nodes this close
   std::size_t max_frontiers = 500;  //!< the lowest-gain frontiers go first beyond this
   void validate() const;
