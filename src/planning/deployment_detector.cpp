@@ -56,16 +56,6 @@ double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
   return best;
 }
 
-double segmentLength(const EvaluatedPath& p, std::size_t k) {
-  return k + 1 < p.positions.size() ? (p.positions[k + 1] - p.positions[k]).norm() : 0.0;
-}
-
-double lengthTo(const EvaluatedPath& p, std::size_t index) {
-  double len = 0.0;
-  for (std::size_t k = 0; k < index; ++k) len += segmentLength(p, k);
-  return len;
-}
-
 /// Node k's terrain is mapped: some of its footprint's cells have a value (T^g is finite), and at
 /// most `max_unknown` of them have none.
 bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
