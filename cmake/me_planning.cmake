@@ -1,5 +1,6 @@
 # me_planning: the hierarchical graph planner's core (paper §III-C). No ROS.
 add_library(me_planning
+  src/planning/approach_policy.cpp
   src/planning/confidence.cpp
   src/planning/deployment_detector.cpp
   src/planning/dtw.cpp
@@ -14,7 +15,8 @@ add_library(me_planning
   src/planning/point_index.cpp
   src/planning/stall_monitor.cpp
   src/planning/unified_graph.cpp
-  src/planning/volumetric_gain.cpp)
+  src/planning/volumetric_gain.cpp
+  src/planning/zone_placement.cpp)
 target_link_libraries(me_planning PUBLIC me_common)
 
 me_add_gtest(test_planning

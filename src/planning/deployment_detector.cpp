@@ -17,9 +17,8 @@ void DeploymentDetectorConfig::validate() const {
   check(hysteresis_cycles, GE, 1, "hysteresis_cycles");
   check(w_commit, GE, 0.0, "w_commit");
   check(commit_radius_m, GT, 0.0, "commit_radius_m");
-  check(approach_min_m, GE, 0.0, "approach_min_m");
-  check(zone_setback_m, GE, 0.0, "zone_setback_m");
-  checkInRange(zone_max_unknown, 0.0, 1.0, "zone_max_unknown");
+  approach.validate();
+  zone.validate();
 }
 
 const char* decisionName(Decision d) {
@@ -55,59 +54,7 @@ double maxFrontierGain(const EvaluatedPath& p, std::size_t from) {
   }
   return best;
 }
-
-/// Node k's terrain is mapped: some of its footprint's cells have a value (T^g is finite), and at
-/// most `max_unknown` of them have none.
-bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
-  if (k >= p.terrain_unknown_fraction.size()) return true;
-  const double unknown = p.terrain_unknown_fraction[k];
-  return unknown < 1.0 && unknown <= max_unknown;
-}
-
-/// The node the robot cannot drive past on p: its first critical node if p is penalized, else
-/// the node at which its floor ends (EvaluatedPath::floor_barrier), else kNoNode.
-std::size_t barrierIndex(const EvaluatedPath& p) {
-  if (p.confidence.penalized && p.confidence.first_critical < p.node_ids.size()) {
-    return p.confidence.first_critical;
-  }
-  return p.floor_barrier < p.node_ids.size() ? p.floor_barrier : EvaluatedPath::kNoNode;
-}
-
-/// The last node before `barrier` whose terrain is mapped (at most `max_unknown` of its footprint
-/// unmapped), that is at least `setback_m` of path before it and within p's drivable length (the
-/// observed-floor rule), else the root.
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
-                                    const DeploymentDetectorConfig& c) {
-  if (barrier == 0) return 0;
-  std::size_t zone = barrier - 1;
-  double before = segmentLength(p, zone);  // path from the zone node to the barrier
-  double to_zone = lengthTo(p, zone);
-  while (zone > 0 && (!mappedEnough(p, zone, c.zone_max_unknown) || before < c.zone_setback_m ||
-                      !(to_zone <= p.drivable_m))) {
-    --zone;
-    before += segmentLength(p, zone);
-    to_zone -= segmentLength(p, zone);
-  }
-  return zone;
-}
-
-/// The barrier node's terrain is observed: its T^g is finite there, or the floor ends there at
-/// an observed drop or rise.
-bool barrierObserved(const EvaluatedPath& p, std::size_t barrier) {
-  if (barrier == p.floor_barrier && p.floor_end.observed()) return true;
-  if (p.confidence.penalized && barrier == p.confidence.first_critical) {
-    return barrier >= p.terrain_unknown_fraction.size() ||
-           p.terrain_unknown_fraction[barrier] < 1.0;
-  }
-  return false;  // the floor ends on unobserved floor
-}
 }  // namespace
-
-bool DeploymentDetector::mustApproach(const EvaluatedPath& p, std::size_t barrier,
-                                      std::size_t zone) const {
-  return config_.approach_unobserved && !barrierObserved(p, barrier) &&
-         lengthTo(p, zone) >= config_.approach_min_m;
-}
 
 double DeploymentDetector::exploreUtility(const EvaluatedPath& p, double confidence,
                                           double gain) const {
@@ -123,7 +70,7 @@ bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t 
   // part ends nearer than approach_min_m cannot be followed: the robot is as near as it gets to
   // the unobserved floor, and the floor's end is a barrier (tryDeploy).
   const std::size_t end = std::min(p.node_ids.size(), drivableNodes(p.positions, p.drivable_m));
-  if (end < p.node_ids.size() && lengthTo(p, end - 1) < config_.approach_min_m) return false;
+  if (noNearerLook(p, end, config_.approach)) return false;
   *out = DecisionResult{};
   out->decision = Decision::kExplore;
   out->path_index = i;
@@ -142,9 +89,9 @@ bool DeploymentDetector::confidentCandidate(const EvaluatedPath& p, std::size_t 
 
 bool DeploymentDetector::approachCandidate(const EvaluatedPath& p, std::size_t i,
                                            DecisionResult* out) const {
-  if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) return false;
-  const std::size_t end = lastMappedBeforeBarrier(p, p.confidence.first_critical, config_);
-  if (!mustApproach(p, p.confidence.first_critical, end)) return false;
+  const std::optional<std::size_t> approach_end = approachEnd(p, config_.approach, config_.zone);
+  if (!approach_end) return false;
+  const std::size_t end = *approach_end;
   const double gain = maxFrontierGain(p, p.confidence.first_critical);
   if (!(gain >= config_.phi_deploy)) return false;
   *out = DecisionResult{};
@@ -213,13 +160,13 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // the path's drivable length, so the robot can drive to it. Unknown terrain reads as
     // confident (C >= 0.984 with the shipped unknown values): without this, the zone of a barrier
     // beyond an unobserved pit floor lay over the pit, and the Husky drove to its edge.
-    const std::size_t zone = lastMappedBeforeBarrier(p, critical, config_);
+    const std::size_t zone = lastMappedBeforeBarrier(p, critical, config_.zone);
     // A barrier is terrain the robot has observed: a critical node whose T^g is unknown (beyond
     // the elevation grid) has its C from the unknown value and from the few voxels seen there,
     // e.g. a wall's column seen at a distance across a wide junction (a false zone). The robot
     // approaches it to look (approachCandidate, or a confident path's drivable part), unless it
     // is as near as it can get.
-    if (mustApproach(p, critical, zone)) continue;
+    if (mustApproach(p, critical, zone, config_.approach)) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     if (found && gain <= out->utility) continue;

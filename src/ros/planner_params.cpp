@@ -66,6 +66,8 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("confidence/unknown_geometric", &k.unknown_geometric)
       .optional("confidence/unknown_semantic", &k.unknown_semantic);
 
+  // The flat deployment/ keys stay as they were; the approach_* and zone_* ones fill the nested
+  // approach policy and zone placement configs.
   DeploymentDetectorConfig& d = c.deployment;
   p->optional("deployment/go_threshold", &d.go_threshold)
       .optional("deployment/phi_deploy", &d.phi_deploy)
@@ -75,10 +77,10 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("deployment/hysteresis_cycles", &d.hysteresis_cycles)
       .optional("deployment/w_commit", &d.w_commit)
       .optional("deployment/commit_radius_m", &d.commit_radius_m)
-      .optional("deployment/approach_unobserved", &d.approach_unobserved)
-      .optional("deployment/approach_min_m", &d.approach_min_m)
-      .optional("deployment/zone_setback_m", &d.zone_setback_m)
-      .optional("deployment/zone_max_unknown", &d.zone_max_unknown);
+      .optional("deployment/approach_unobserved", &d.approach.unobserved)
+      .optional("deployment/approach_min_m", &d.approach.min_m)
+      .optional("deployment/zone_setback_m", &d.zone.setback_m)
+      .optional("deployment/zone_max_unknown", &d.zone.max_unknown);
 
   FloorRuleConfig& fr = c.floor_rule;
   p->optional("floor_rule/step_m", &fr.step_m)

@@ -82,12 +82,12 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
   paths[0].terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
   // Off: a deployment along it at once, at its last mapped node.
-  dc.approach_unobserved = false;
+  dc.approach.unobserved = false;
   auto r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 3u);
-  dc.approach_unobserved = true;  // the default
-  EXPECT_TRUE(DeploymentDetectorConfig{}.approach_unobserved);
+  dc.approach.unobserved = true;  // the default
+  EXPECT_TRUE(DeploymentDetectorConfig{}.approach.unobserved);
   const DeploymentDetector d(dc);
   r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
@@ -160,7 +160,7 @@ TEST_F(DetectorTest, TheApproachBeingFollowedCompetesWithConfidentPaths) {
 TEST_F(DetectorTest, TheZoneKeepsItsSetbackFromTheBarrier) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
-  dc.zone_setback_m = 1.0;
+  dc.zone.setback_m = 1.0;
   std::vector<EvaluatedPath> paths = {
       makePath(0, {0.95, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9, 0.4, 0.9}, 1.3, eval_)};
   for (std::size_t i = 0; i < paths[0].positions.size(); ++i) {
@@ -170,11 +170,11 @@ TEST_F(DetectorTest, TheZoneKeepsItsSetbackFromTheBarrier) {
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 3u);  // 1.0 m before node 7
   EXPECT_EQ(r.follow_end, 4u);
-  dc.zone_setback_m = 0.0;  // the node just before the barrier
+  dc.zone.setback_m = 0.0;  // the node just before the barrier
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 6u);
-  dc.zone_setback_m = 5.0;  // more than the path: the robot's own place
+  dc.zone.setback_m = 5.0;  // more than the path: the robot's own place
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 0u);
-  dc.zone_setback_m = -0.1;
+  dc.zone.setback_m = -0.1;
   EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
 }
 
@@ -183,16 +183,16 @@ TEST_F(DetectorTest, TheZoneKeepsItsSetbackFromTheBarrier) {
 TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
-  dc.zone_setback_m = 0.0;
-  dc.zone_max_unknown = 0.3;
+  dc.zone.setback_m = 0.0;
+  dc.zone.max_unknown = 0.3;
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
   paths[0].terrain_unknown_fraction = {0.0, 0.1, 0.2, 0.5, 0.0, 0.0};
   auto r = DeploymentDetector(dc).decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.barrier_index, 2u);  // not node 3, half unmapped
-  dc.zone_max_unknown = 0.5;
+  dc.zone.max_unknown = 0.5;
   EXPECT_EQ(DeploymentDetector(dc).decideOnce(paths).barrier_index, 3u);
-  dc.zone_max_unknown = 1.5;
+  dc.zone.max_unknown = 1.5;
   EXPECT_THROW(DeploymentDetector{dc}, ConfigError);
 }
 
@@ -203,7 +203,7 @@ TEST_F(DetectorTest, TheZoneStandsOnAMostlyMappedFootprint) {
 TEST_F(DetectorTest, TheZoneStaysWithinThePathsDrivableLength) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
-  dc.zone_setback_m = 0.0;
+  dc.zone.setback_m = 0.0;
   EXPECT_DOUBLE_EQ(FloorRuleConfig{}.clearance_m, 0.8);
   std::vector<EvaluatedPath> paths = {makePath(0, {0.95, 0.9, 0.99, 0.99, 0.4, 0.9}, 1.3, eval_)};
   paths[0].drivable_m = 3.25 - 0.8;  // nodes 1 m apart: node 2 is within it, node 3 is not
@@ -236,7 +236,7 @@ TEST_F(DetectorTest, TheZoneStaysWithinThePathsDrivableLength) {
 TEST_F(DetectorTest, AConfidentPathIsDrivenOnlyOverObservedFloor) {
   DeploymentDetectorConfig dc;
   dc.phi_deploy = 0.8;
-  dc.zone_setback_m = 0.0;
+  dc.zone.setback_m = 0.0;
   std::vector<EvaluatedPath> paths = {
       makePath(0, {0.99, 0.99, 0.99, 0.99, 0.99, 0.99}, 1.3, eval_)};
   ASSERT_FALSE(paths[0].confidence.penalized);

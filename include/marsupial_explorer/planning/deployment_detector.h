@@ -1,12 +1,17 @@
 // Decides each planning cycle whether the ground robot drives on along a confident candidate
 // path or declares an aerial deployment zone at the barrier of a penalized but valuable path
-// (paper §III-C, §IV-A), with hysteresis so one noisy cycle does not flip the decision.
+// (paper §III-C, §IV-A), with hysteresis so one noisy cycle does not flip the decision. The
+// decision weighs the paths' utilities against go_threshold and phi_deploy; where a zone stands
+// is zone_placement.h's, and when the robot drives nearer to an unobserved barrier instead is
+// approach_policy.h's.
 // Not thread-safe (keeps the decision state between cycles).
 #pragma once
 
 #include "marsupial_explorer/common/types.h"
+#include "marsupial_explorer/planning/approach_policy.h"
 #include "marsupial_explorer/planning/evaluated_path.h"
 #include "marsupial_explorer/planning/goal_commitment.h"
+#include "marsupial_explorer/planning/zone_placement.h"
 
 #include <optional>
 #include <string>
@@ -26,26 +31,13 @@ struct DeploymentDetectorConfig {
   //! goal followed last cycle (0.2 = 10 m of path length at w_length 0.02, or 0.4 of Φ)
   double w_commit = 0.2;
   double commit_radius_m = 1.0;  //!< [m], > 0
-  //! A penalized path whose first critical node has unknown terrain (beyond the elevation map) is
-  //! no observed barrier: the robot drives along it to its last node on mapped terrain to look
-  //! (an "approach"), unless that node is nearer than this along the path [m], >= 0; then the
-  //! robot cannot get a better look (the terrain there cannot be observed) and it may deploy.
-  double approach_min_m = 1.0;
-  //! approach unobserved barriers (above) instead of deploying along them at once. An approach is
-  //! taken when no path is confident; once the robot is on it, it competes with the confident
-  //! paths on their utility (with the path's unpenalized mean C as its Π_C, the frontier gain
-  //! beyond the barrier as its Φ, and the goal commitment) (docs/planner_tuning.md, "A barrier
-  //! must be observed")
-  bool approach_unobserved = true;
-  //! the zone (and an approach's end) keeps at least this much path before the first critical
-  //! node [m], >= 0: that node's footprint holds the barrier's edge anywhere within half its
-  //! length, and the robot parked at the zone needs its own half length and clearance from it
-  double zone_setback_m = 0.5;
-  //! the zone's footprint has at most this fraction of unmapped terrain cells, in [0, 1]: a node
-  //! half over the unseen floor below a pit's rim reads as drivable from its rim half, and its
-  //! height is filled in from the rim, so the robot would be sent over the edge
-  double zone_max_unknown = 1.0;
-  void validate() const;
+  //! when the robot drives nearer to an unobserved barrier instead of deploying
+  //! (`deployment/approach_unobserved`, `deployment/approach_min_m`)
+  ApproachPolicyConfig approach;
+  //! where the zone (and an approach's end) stands before the barrier
+  //! (`deployment/zone_setback_m`, `deployment/zone_max_unknown`)
+  ZonePlacementConfig zone;
+  void validate() const;  //!< also the zone and approach configs; throws ConfigError
 };
 
 enum class Decision { kExplore, kDeploy, kNoPath };
@@ -93,12 +85,9 @@ class DeploymentDetector {
   /// the goal commitment's bonus for its end
   double exploreUtility(const EvaluatedPath& p, double confidence, double gain) const;
   /// p (the i-th path) as a confident path to follow whole, or as an approach to its unobserved
-  /// barrier; false if it is neither
+  /// barrier (approachEnd) worth the frontier gain beyond it; false if it is neither
   bool confidentCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
   bool approachCandidate(const EvaluatedPath& p, std::size_t i, DecisionResult* out) const;
-  /// p's barrier node (`barrier`) is unobserved and the robot can get nearer (its zone, the last
-  /// mapped node before it, is at least approach_min_m along p): approach it, do not deploy
-  bool mustApproach(const EvaluatedPath& p, std::size_t barrier, std::size_t zone) const;
   /// the best of the confident paths and the approach being followed; else the best approach
   bool tryExplore(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;
   bool tryDeploy(const std::vector<EvaluatedPath>& paths, DecisionResult* out) const;

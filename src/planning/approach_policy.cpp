@@ -1,0 +1,37 @@
+#include "marsupial_explorer/planning/approach_policy.h"
+
+#include "marsupial_explorer/common/config_check.h"
+
+namespace me {
+
+void ApproachPolicyConfig::validate() const { check(min_m, GE, 0.0, "approach_min_m"); }
+
+bool barrierObserved(const EvaluatedPath& p, std::size_t barrier) {
+  if (barrier == p.floor_barrier && p.floor_end.observed()) return true;
+  if (p.confidence.penalized && barrier == p.confidence.first_critical) {
+    return barrier >= p.terrain_unknown_fraction.size() ||
+           p.terrain_unknown_fraction[barrier] < 1.0;
+  }
+  return false;  // the floor ends on unobserved floor
+}
+
+bool mustApproach(const EvaluatedPath& p, std::size_t barrier, std::size_t zone,
+                  const ApproachPolicyConfig& config) {
+  return config.unobserved && !barrierObserved(p, barrier) && lengthTo(p, zone) >= config.min_m;
+}
+
+std::optional<std::size_t> approachEnd(const EvaluatedPath& p, const ApproachPolicyConfig& config,
+                                       const ZonePlacementConfig& zone) {
+  if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) {
+    return std::nullopt;
+  }
+  const std::size_t end = lastMappedBeforeBarrier(p, p.confidence.first_critical, zone);
+  if (!mustApproach(p, p.confidence.first_critical, end, config)) return std::nullopt;
+  return end;
+}
+
+bool noNearerLook(const EvaluatedPath& p, std::size_t end, const ApproachPolicyConfig& config) {
+  return end < p.node_ids.size() && lengthTo(p, end - 1) < config.min_m;
+}
+
+}  // namespace me
