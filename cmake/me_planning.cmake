@@ -5,6 +5,7 @@ add_library(me_planning
   src/planning/deployment_detector.cpp
   src/planning/dtw.cpp
   src/planning/floor_along_path.cpp
+  src/planning/followed_path.cpp
   src/planning/gain_evaluator.cpp
   src/planning/global_graph.cpp
   src/planning/graph_search.cpp

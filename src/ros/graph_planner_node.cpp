@@ -1,5 +1,6 @@
 #include "marsupial_explorer/ros/graph_planner_node.h"
 
+#include "marsupial_explorer/planning/followed_path.h"
 #include "marsupial_explorer/ros/conversions.h"
 #include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/param_reader.h"
@@ -262,17 +263,9 @@ std::vector<Vec3d> GraphPlannerNode::publish(const PlanResult& r, const ros::Tim
   for (const CandidatePath& p : r.candidatePaths()) paths.paths.push_back(toMsg(p));
   paths_pub_.publish(paths);
 
-  std::vector<Vec3d> path;
-  if (r.status == PlannerStatus::kRepositioning && r.repositioning) {
-    path = *r.repositioning;
-  } else if (r.decision.decision != Decision::kNoPath && r.decision.path_index < r.paths.size()) {
-    const Path3d& p = r.paths[r.decision.path_index].positions;
-    const std::size_t end = std::min(p.size(), r.decision.follow_end);
-    path.assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(end));
-  }
   // Handed off: the drone has taken over the mission; the carrier holds where it is (an empty
   // path stops it) instead of driving on to the barrier or repositioning.
-  if (handed_off_zone_) path.clear();
+  const std::vector<Vec3d> path = followedPath(r, handed_off_zone_.has_value());
   publishPath(path, stamp);
 
   visualization_msgs::MarkerArray markers = toMarkers(local, marker_config_);
@@ -324,15 +317,10 @@ void GraphPlannerNode::publishPath(const std::vector<Vec3d>& path, const ros::Ti
     msg.poses.push_back(p);
   }
   path_pub_.publish(msg);
-  if (msg.poses.size() < 2) return;
   // The way point: the first pose at least waypoint_lookahead_m along the path, else the last.
-  double along = 0.0;
-  std::size_t k = 1;
-  for (; k < path.size(); ++k) {
-    along += (path[k] - path[k - 1]).norm();
-    if (along >= config_.waypoint_lookahead_m) break;
+  if (const auto k = waypointIndex(path, config_.waypoint_lookahead_m)) {
+    waypoint_pub_.publish(msg.poses[*k]);
   }
-  waypoint_pub_.publish(msg.poses[std::min(k, path.size() - 1)]);
 }
 
 void GraphPlannerNode::maybeHandoff(const PlanResult& r, const PlanarPose& robot,

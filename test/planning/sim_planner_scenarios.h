@@ -19,6 +19,7 @@
 #include "marsupial_explorer/elevation/elevation_map.h"
 #include "marsupial_explorer/elevation/elevation_params.h"
 #include "marsupial_explorer/elevation/terrain_risk.h"
+#include "marsupial_explorer/planning/followed_path.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
 #include "marsupial_explorer/planning/tsdf_volumetric_map.h"
@@ -333,19 +334,10 @@ inline bool mixedTerrainPasses(const PlanResult& r, const GroundTruth& gt, std::
   return true;
 }
 
-/// The part of the decided path the robot is sent along (nodes [0, follow_end), or the
-/// repositioning path), empty when it stays.
-inline Path3d followedPath(const PlanResult& r) {
-  if (r.status == PlannerStatus::kRepositioning && r.repositioning) return *r.repositioning;
-  if (r.decision.decision == Decision::kNoPath || r.decision.path_index >= r.paths.size())
-    return {};
-  const Path3d& p = r.paths[r.decision.path_index].positions;
-  return Path3d(p.begin(), p.begin() + std::min(p.size(), r.decision.follow_end));
-}
-
-/// The safety invariant against the ground truth: every node the robot is sent to (body centre
-/// 0.6 m above its floor) has a footprint the simulated Husky can stand on, on the floor it
-/// drives on (Reachability from the world's start: no drop, step or wall under its disc).
+/// The safety invariant against the ground truth: every node the robot is sent to (followedPath,
+/// the core's; body centre 0.6 m above its floor) has a footprint the simulated Husky can stand
+/// on, on the floor it drives on (Reachability from the world's start: no drop, step or wall
+/// under its disc).
 inline bool followedPathSafe(const PlanResult& r, const World& world, std::string* why) {
   const Reachability reach(RobotModel::husky().reachabilityConfig(0.1));
   const ReachabilityMap map = reach.compute(world, world.info().start_W);

@@ -3,7 +3,7 @@
 // (paper §III-C, §IV-A), with hysteresis so one noisy cycle does not flip the decision. The
 // decision weighs the paths' utilities against go_threshold and phi_deploy; where a zone stands
 // is zone_placement.h's, and when the robot drives nearer to an unobserved barrier instead is
-// approach_policy.h's.
+// approach_policy.h's. What the robot is then sent along: followed_path.h.
 // Not thread-safe (keeps the decision state between cycles).
 #pragma once
 
