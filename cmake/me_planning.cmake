@@ -25,6 +25,7 @@ me_add_gtest(test_planning
   test/planning/test_dtw_clustering.cpp
   test/planning/test_confidence_gain.cpp
   test/planning/test_deployment_detector.cpp
+  test/planning/test_deployment_parts.cpp
   test/planning/test_floor_along_path.cpp
   test/planning/test_hierarchical_planner.cpp
   test/planning/test_global_graph.cpp
