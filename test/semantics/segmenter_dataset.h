@@ -1,6 +1,6 @@
 // Simulated training / evaluation frames for the terrain segmentation network: RgbdModel images of
-// the synthetic worlds from random ground-robot camera poses, with the per-pixel ground-truth
-// class. Test helper (links me_sim); not thread-safe.
+// synthetic worlds (shipped world files or WorldGenerator worlds) from random ground-robot camera
+// poses, with the per-pixel ground-truth class. Test helper (links me_sim); not thread-safe.
 #pragma once
 
 #include "marsupial_explorer/common/terrain_class.h"
@@ -8,6 +8,7 @@
 #include "marsupial_explorer/sim/rgbd_model.h"
 #include "marsupial_explorer/sim/world.h"
 #include "marsupial_explorer/sim/world_builder.h"
+#include "marsupial_explorer/sim/world_generator.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace me {
@@ -29,6 +31,9 @@ class SegmenterDataset {
   explicit SegmenterDataset(const std::vector<std::string>& world_files) {
     for (const auto& f : world_files) worlds_.push_back(World::fromYamlFile(f));
   }
+  explicit SegmenterDataset(std::vector<World> worlds) : worlds_(std::move(worlds)) {}
+
+  std::size_t numWorlds() const { return worlds_.size(); }
 
   /// The camera pose, world and noise of `seed`; images area-resized to width x height (labels
   /// nearest) when that differs from the 640x480 render.
@@ -81,5 +86,24 @@ class SegmenterDataset {
   std::vector<World> worlds_;
   RgbdModel model_;
 };
+
+/// The WorldGenerator worlds of seeds first_seed .. first_seed + count - 1, the families in turn
+/// (drop, pit, stairs_up, stairs_down, shaft, open: seed first_seed + i has family i % 6), as
+/// scripts/train_segmenter makes its training worlds with world_gen.
+inline std::vector<World> generatedWorlds(std::uint32_t first_seed, int count) {
+  constexpr WorldFamily kFamilies[] = {WorldFamily::kDrop,     WorldFamily::kPit,
+                                       WorldFamily::kStairsUp, WorldFamily::kStairsDown,
+                                       WorldFamily::kShaft,    WorldFamily::kOpen};
+  const WorldGenerator generator;
+  std::vector<World> worlds;
+  for (int i = 0; i < count; ++i) {
+    const std::uint32_t seed = first_seed + static_cast<std::uint32_t>(i);
+    const WorldFamily family = kFamilies[i % 6];
+    worlds.push_back(World::fromYamlString(generator.generate(seed, family).yaml,
+                                           "world_gen --seed " + std::to_string(seed) +
+                                               " --family " + familyName(family)));
+  }
+  return worlds;
+}
 
 }  // namespace me

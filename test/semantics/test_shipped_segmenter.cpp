@@ -1,12 +1,16 @@
 // The shipped network (models/terrain_segmenter.onnx, scripts/train_segmenter) on simulated
-// 640x480 images from seeds never used in training: >= 90 % pixel accuracy and >= 80 % per class
-// (recall), scored on pixels with a ground-truth class and depth. Also its size (<= 5 MB).
+// 640x480 images through OnnxSegmenter, scored per pixel (recall per class, pixel accuracy) on
+// pixels with a ground-truth class and depth: frames of the shipped worlds from seeds never used
+// in training (>= 90 % pixel accuracy, >= 80 % per class), and frames of generated worlds from
+// evaluation seeds (world_gen seeds >= 2000, never trained on; issue 19: >= 95 % pixel accuracy,
+// >= 90 % per class). Also its size (<= 5 MB).
 #include "marsupial_explorer/semantics/onnx_segmenter.h"
 #include "segmenter_dataset.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 
@@ -15,13 +19,13 @@ namespace {
 
 const std::string kRoot = ME_SOURCE_DIR;
 
-TEST(ShippedSegmenter, AccuracyOnHeldOutSimulatedImages) {
-  const SegmenterDataset data(
-      {kRoot + "/config/worlds/mixed_terrain.yaml", kRoot + "/config/worlds/stairs_gallery.yaml"});
+/// Scores the shipped network on the 640x480 frames of seeds first_seed .. first_seed + count - 1
+/// and checks every class's recall against min_recall, the pixel accuracy against min_accuracy.
+void expectAccuracy(const SegmenterDataset& data, std::uint64_t first_seed, int count,
+                    double min_recall, double min_accuracy) {
   OnnxSegmenter seg(OnnxSegmenter::loadConfig(kRoot + "/models/terrain_segmenter.yaml"));
   std::array<double, kNumTerrainClasses> correct{}, total{};
-  constexpr std::uint64_t kFirstSeed = 1000001;  // training: 1.., validation: 500001..
-  for (std::uint64_t seed = kFirstSeed; seed < kFirstSeed + 40; ++seed) {
+  for (std::uint64_t seed = first_seed; seed < first_seed + count; ++seed) {
     const SegmenterSample s = data.render(seed, 640, 480);
     const Segmentation out = seg.segment(s.rgb);
     for (int v = 0; v < s.labels.rows; ++v) {
@@ -41,10 +45,28 @@ TEST(ShippedSegmenter, AccuracyOnHeldOutSimulatedImages) {
     const double recall = correct[c] / total[c];
     std::printf("[ INFO     ] %-13s %.4f of %.0f pixels\n", terrainClassName(TerrainClass(c)),
                 recall, total[c]);
-    EXPECT_GE(recall, 0.80) << terrainClassName(TerrainClass(c));
+    EXPECT_GE(recall, min_recall) << terrainClassName(TerrainClass(c));
   }
-  std::printf("[ INFO     ] pixel accuracy %.4f\n", all_correct / all);
-  EXPECT_GE(all_correct / all, 0.90);
+  std::printf("[ INFO     ] pixel accuracy %.4f of %.0f pixels (%d frames)\n", all_correct / all,
+              all, count);
+  EXPECT_GE(all_correct / all, min_accuracy);
+}
+
+TEST(ShippedSegmenter, AccuracyOnHeldOutSimulatedImages) {
+  const SegmenterDataset data(
+      {kRoot + "/config/worlds/mixed_terrain.yaml", kRoot + "/config/worlds/stairs_gallery.yaml"});
+  // Training: 1.., validation: 500001.. (and other worlds).
+  expectAccuracy(data, 1000001, 40, 0.80, 0.90);
+}
+
+TEST(ShippedSegmenter, AccuracyOnEvaluationSeedWorlds) {
+  // World seeds 2000-2011, two of each family; scripts/train_segmenter trains on world seeds
+  // 1000-1039 and validates on 1040-1045 (and on the shipped worlds). Frame i is in world i % 12.
+  const auto t0 = std::chrono::steady_clock::now();
+  const SegmenterDataset data(generatedWorlds(2000, 12));
+  std::printf("[ INFO     ] 12 worlds generated in %.1f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  expectAccuracy(data, 3000000, 48, 0.90, 0.95);
 }
 
 TEST(ShippedSegmenter, ModelIsAtMostFiveMegabytes) {
