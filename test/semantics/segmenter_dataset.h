@@ -99,9 +99,9 @@ inline std::vector<World> generatedWorlds(std::uint32_t first_seed, int count) {
   for (int i = 0; i < count; ++i) {
     const std::uint32_t seed = first_seed + static_cast<std::uint32_t>(i);
     const WorldFamily family = kFamilies[i % 6];
-    worlds.push_back(World::fromYamlString(generator.generate(seed, family).yaml,
-                                           "world_gen --seed " + std::to_string(seed) +
-                                               " --family " + familyName(family)));
+    worlds.push_back(World::fromYamlString(
+        generator.generate(seed, family).yaml,
+        "world_gen --seed " + std::to_string(seed) + " --family " + familyName(family)));
   }
   return worlds;
 }
