@@ -138,9 +138,11 @@ DecodedCloud decodeCloud(const sensor_msgs::PointCloud2& msg,
   }
   out.rows = msg.height;
   out.cols = msg.width;
+  out.extra.resize(extra.size());
+  // No point: nothing to read (and no rows to walk: width 0 with row_step 0 lets height be 2^32).
+  if (msg.width == 0 || msg.height == 0) return out;
   const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
   out.points.reserve(n);
-  out.extra.resize(extra.size());
   for (std::size_t k = 0; k < extra.size(); ++k) {
     if (readers[k].offset >= 0) out.extra[k].reserve(n);
   }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sensor_msgs/PointField.h>
 
+#include <chrono>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -160,6 +161,27 @@ TEST(CloudDecode, AnEmptyCloudIsValidAndEmpty) {
 
 // Seeded mutations of a valid cloud's shape, fields and data size: each is decoded or refused,
 // never a crash; a decoded one accounts for every point.
+// Found by fuzz_cloud_decode (docs/fuzzing.md): width 0 and row_step 0 make any height consistent
+// with empty data, and the decoder walked all 2.6e9 rows of no points (a timeout of the fuzzer,
+// seconds of a node's callback). A cloud without points is decoded at once.
+TEST(CloudDecode, NoPointsInBillionsOfRowsIsDecodedAtOnce) {
+  sensor_msgs::PointCloud2 m = makeCloud({});
+  m.width = 0;
+  m.height = 0x9f000000u;
+  m.point_step = 0x28000000u;
+  m.row_step = 0;
+  m.data.clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  const DecodedCloud c = decodeCloud(m, {{"intensity", true}});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.01);
+  ASSERT_TRUE(c.ok()) << c.error;
+  EXPECT_TRUE(c.points.empty());
+  EXPECT_EQ(c.rows, 0x9f000000u);
+  EXPECT_EQ(c.cols, 0u);
+  ASSERT_EQ(c.extra.size(), 1u);  // one (empty) column per extra field, as for any cloud
+  EXPECT_TRUE(c.extra[0].empty());
+}
+
 TEST(CloudDecode, MutatedCloudsAreDecodedOrRefused) {
   std::mt19937 rng(21);
   const auto pick = [&](std::uint32_t a, std::uint32_t b) { return a + rng() % (b - a + 1); };
