@@ -3,7 +3,9 @@
 #include "marsupial_explorer/common/config_check.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -119,6 +121,17 @@ Layer& Layer::operator=(const Layer& o) {
     *this = std::move(copy);
   }
   return *this;
+}
+
+std::int64_t Layer::maxBlockIndex(int voxels_per_side) {
+  return std::numeric_limits<std::int32_t>::max() / voxels_per_side - 1;
+}
+
+bool Layer::blockIndexInRange(const Vec3i& index) const {
+  const std::int64_t max = maxBlockIndex(config_.voxels_per_side);
+  return std::abs(static_cast<std::int64_t>(index.x())) <= max &&
+         std::abs(static_cast<std::int64_t>(index.y())) <= max &&
+         std::abs(static_cast<std::int64_t>(index.z())) <= max;
 }
 
 Vec3i Layer::globalIndex(const Vec3i& block, std::size_t linear) const {

@@ -114,6 +114,16 @@ Layer deserializeLayer(const std::vector<std::uint8_t>& in, const std::string& w
     i.x() = get<std::int32_t>(in, &pos);
     i.y() = get<std::int32_t>(in, &pos);
     i.z() = get<std::int32_t>(in, &pos);
+    // saveLayer writes each block once, at an index whose voxels have a 32-bit index.
+    const auto where = [&] {
+      return "block " + std::to_string(b) + " (" + std::to_string(i.x()) + ", " +
+             std::to_string(i.y()) + ", " + std::to_string(i.z()) + ")";
+    };
+    if (!layer.blockIndexInRange(i)) {
+      throw MapIoError(pre + "corrupt: " + where() + " is beyond the largest block index " +
+                       std::to_string(Layer::maxBlockIndex(config.voxels_per_side)));
+    }
+    if (layer.block(i)) throw MapIoError(pre + "corrupt: " + where() + " appears twice");
     Block& block = layer.allocateBlock(i);
     std::memcpy(block.data(), in.data() + pos, n3 * sizeof(TsdfVoxel));
     pos += n3 * sizeof(TsdfVoxel);

@@ -33,12 +33,6 @@ std::string geometryText(double voxel_size_m, long voxels_per_side) {
          " per block side";
 }
 
-bool inRange(const Vec3i& index, std::int64_t max_index) {
-  return std::abs(static_cast<std::int64_t>(index.x())) <= max_index &&
-         std::abs(static_cast<std::int64_t>(index.y())) <= max_index &&
-         std::abs(static_cast<std::int64_t>(index.z())) <= max_index;
-}
-
 /// Makes out-of-domain voxel values unknown; counts them.
 void sanitize(Block* block, TsdfMirror::Stats* stats) {
   for (std::size_t i = 0; i < block->voxelCount(); ++i) {
@@ -78,10 +72,6 @@ TsdfMirror::TsdfMirror(const Config& config) : config_(config), layer_(config.la
   config_.validate();
 }
 
-std::int64_t TsdfMirror::maxBlockIndex(int voxels_per_side) {
-  return std::numeric_limits<std::int32_t>::max() / voxels_per_side - 1;
-}
-
 Layer::Config TsdfMirror::geometryOf(const VoxelBlockArray& update) {
   const Layer::Config& current = layer_.config();
   if (sameVoxelSize(update.voxel_size_m, current.voxel_size_m) &&
@@ -113,13 +103,12 @@ Layer::Config TsdfMirror::geometryOf(const VoxelBlockArray& update) {
 std::vector<Vec3i> TsdfMirror::apply(const VoxelBlockArray& update) {
   const Layer::Config config = geometryOf(update);
   // Decode everything first, so a malformed block leaves the mirror unchanged.
-  const std::int64_t max_index = maxBlockIndex(config.voxels_per_side);
   Layer staged(config);
   Stats counted;
   std::vector<Vec3i> kept;
   kept.reserve(update.blocks.size());
   for (const VoxelBlockData& d : update.blocks) {
-    if (!inRange(d.index, max_index)) {
+    if (!staged.blockIndexInRange(d.index)) {
       ++counted.blocks_dropped;
       continue;
     }

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 namespace me {
 namespace {
@@ -202,6 +203,51 @@ TEST(MapIo, BadFilesAreRefusedQuicklyAndTheMapStays) {
   const std::string garbage_path = dir.file("garbage.tsdf");
   writeBytes(garbage_path, garbage);
   expectRefused(garbage_path, "bad magic");
+}
+
+// Found by fuzz_tsdf_map (docs/fuzzing.md): a checksummed file whose block index lies where the
+// voxels' global index overflows int (signed overflow in Layer::globalIndex once loaded), or that
+// holds a block twice (the second silently replaced the first).
+TEST(MapIo, BlocksBeyondTheIndexRangeOrTwiceAreRefused) {
+  Layer one(Layer::Config{0.1, 8});
+  one.allocateBlock(Vec3i(1, 2, 3)).voxel(0) = TsdfVoxel{0.05f, 1.f, 0.5f, 1.f};
+  const std::vector<std::uint8_t> good = serializeLayer(one);
+  constexpr std::size_t kIndexAt = 8 + 4 + 8 + 4 + 8;  // after the header
+  auto withChecksum = [](std::vector<std::uint8_t> b) {
+    const std::uint64_t sum = fnv1a64(b.data(), b.size() - 8);
+    std::memcpy(b.data() + b.size() - 8, &sum, 8);
+    return b;
+  };
+  auto refusal = [](const std::vector<std::uint8_t>& b) -> std::string {
+    try {
+      deserializeLayer(b, "test");
+    } catch (const MapIoError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  for (std::int32_t x :
+       {std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min(),
+        static_cast<std::int32_t>(Layer::maxBlockIndex(8) + 1)}) {
+    std::vector<std::uint8_t> b = good;
+    std::memcpy(b.data() + kIndexAt, &x, 4);
+    EXPECT_NE(refusal(withChecksum(b)).find("beyond the largest block index"), std::string::npos)
+        << x;
+  }
+  // The largest index that is in range still loads, and its voxels' indices are exact.
+  std::vector<std::uint8_t> edge = good;
+  const auto max = static_cast<std::int32_t>(Layer::maxBlockIndex(8));
+  std::memcpy(edge.data() + kIndexAt, &max, 4);
+  const Layer loaded = deserializeLayer(withChecksum(edge), "test");
+  const Vec3i g = loaded.globalIndex(Vec3i(max, 2, 3), 511);
+  EXPECT_EQ(loaded.blockOfVoxel(g), Vec3i(max, 2, 3));
+  // The same block twice: header count 2, the block's bytes repeated.
+  std::vector<std::uint8_t> twice(good.begin(), good.end() - 8);
+  twice.insert(twice.end(), good.begin() + kIndexAt, good.end() - 8);
+  const std::uint64_t two = 2;
+  std::memcpy(twice.data() + 24, &two, 8);
+  twice.resize(twice.size() + 8);
+  EXPECT_NE(refusal(withChecksum(twice)).find("appears twice"), std::string::npos);
 }
 
 }  // namespace

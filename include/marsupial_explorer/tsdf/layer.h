@@ -112,7 +112,12 @@ class Layer {
                                     ((g.z() & m) << (2 * shift_)));
   }
   Vec3d voxelCenter(const Vec3i& g) const { return (g.cast<double>().array() + 0.5) * voxelSize(); }
+  /// Global index of voxel `linear` of a block; the block index must be in range (below).
   Vec3i globalIndex(const Vec3i& block, std::size_t linear) const;
+  /// Largest |block index| per axis whose voxels all have a 32-bit global index (N voxels per
+  /// block side); blocks beyond it are refused wherever they come from (map files, mirrors).
+  static std::int64_t maxBlockIndex(int voxels_per_side);
+  bool blockIndexInRange(const Vec3i& index) const;
 
   Block* block(const Vec3i& index) {  //!< nullptr when not allocated
     const Slot* s = find(index);

@@ -45,8 +45,11 @@ class TsdfMirror {
   std::size_t updatesApplied() const { return updates_; }
   const Stats& stats() const { return stats_; }
 
-  /// Largest |block index| per axis whose voxels all have a 32-bit global index.
-  static std::int64_t maxBlockIndex(int voxels_per_side);
+  /// Largest |block index| per axis whose voxels all have a 32-bit global index
+  /// (Layer::maxBlockIndex).
+  static std::int64_t maxBlockIndex(int voxels_per_side) {
+    return Layer::maxBlockIndex(voxels_per_side);
+  }
 
  private:
   /// The layer config the update asks for; throws when it may not have it.
