@@ -114,6 +114,18 @@ std::string loadElevationMap(const std::string& path, ElevationMap* map) {
   const float* height = reinterpret_cast<const float*>(buf.data() + sizeof(h));
   std::vector<float> values(2 * cells);
   std::memcpy(values.data(), height, 2 * cells * sizeof(float));
+  // A known cell (height not NaN) has a finite height of a sane size and a positive, finite
+  // variance, as the map writes them; anything else is a corrupt or foreign file.
+  for (std::uint64_t k = 0; k < cells; ++k) {
+    const float z = values[k], var = values[cells + k];
+    if (std::isnan(z)) continue;
+    if (!(std::abs(z) <= kMaxAbsElevationM) || !(var > 0.f) || !std::isfinite(var)) {
+      return name + ": cell " + std::to_string(k) + " has height " + std::to_string(z) +
+             " m and variance " + std::to_string(var) +
+             " m^2 (a known cell needs |height| <= " + std::to_string(kMaxAbsElevationM) +
+             " m and a positive, finite variance)";
+    }
+  }
   map->clear();
   map->moveToOriginCell(h.gx0, h.gy0);
   for (int iy = 0; iy < h.size_y; ++iy) {

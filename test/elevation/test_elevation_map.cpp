@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace me {
@@ -312,6 +313,51 @@ TEST(ElevationMapIo, BadFilesAreRefusedQuicklyAndTheMapStays) {
   for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<char>(i * 37);
   test::writeText(dir.file("garbage"), garbage);
   expectRefused(dir.file("garbage"), "not an elevation map file");
+}
+
+// Found by fuzz_elevation_map (docs/fuzzing.md): a well-formed, checksummed file with infinite
+// heights or a negative variance was loaded, and the node then published infinite heights and
+// NaN risk. A known cell must have a finite, sane height and a positive, finite variance.
+TEST(ElevationMapIo, OutOfDomainCellsAreRefusedAndTheMapStays) {
+  ElevationMap map(smallConfig());
+  fillRandom(&map, 3);
+  test::TempDir dir;
+  const std::string path = dir.file("map.mem");
+  ASSERT_EQ(saveElevationMap(map, path), "");
+  std::string good;
+  {
+    std::ifstream in(path, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  constexpr std::size_t kCellsAt = 40;  // after the header
+  const std::size_t cells = static_cast<std::size_t>(map.sizeX()) * map.sizeY();
+  ElevationMap target(smallConfig());
+  fillRandom(&target, 9);
+  ElevationMap untouched = target;
+  auto loadWith = [&](std::size_t cell, float height, float variance) {
+    std::string b = good;
+    std::memcpy(&b[kCellsAt + 4 * cell], &height, 4);
+    std::memcpy(&b[kCellsAt + 4 * (cells + cell)], &variance, 4);
+    const std::uint32_t crc = crc32(b.data(), b.size() - 4);
+    std::memcpy(&b[b.size() - 4], &crc, 4);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
+    return loadElevationMap(path, &target);
+  };
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const auto& [height, variance] : std::vector<std::pair<float, float>>{{inf, 1e-4f},
+                                                                             {-inf, 1e-4f},
+                                                                             {3e38f, 1e-4f},
+                                                                             {0.2f, -1.f},
+                                                                             {0.2f, 0.f},
+                                                                             {0.2f, inf},
+                                                                             {0.2f, kUnknownF}}) {
+    const std::string error = loadWith(7, height, variance);
+    EXPECT_NE(error.find("cell 7 has height"), std::string::npos) << height << " " << variance;
+    EXPECT_TRUE(sameHeights(target, untouched));
+  }
+  // Unknown cells (NaN height) stay allowed, whatever their variance; sane ones load.
+  EXPECT_EQ(loadWith(7, kUnknownF, kUnknownF), "");
+  EXPECT_EQ(loadWith(7, -250.f, 0.5f), "");
 }
 
 TEST(Crc32, MatchesTheStandardCheckValue) { EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u); }
