@@ -127,22 +127,29 @@ void World::finalize() {
   bounds_.min -= Vec3d::Constant(config_.margin_m);
   bounds_.max += Vec3d::Constant(config_.margin_m);
   const Vec3d extent = bounds_.max - bounds_.min;
-  for (int i = 0; i < 3; ++i) {
-    dims_[i] = std::max(1, static_cast<int>(std::ceil(extent[i] / config_.grid_cell_m)));
+  const Vec3d cells = (extent / config_.grid_cell_m).array().ceil().max(1.0);
+  if (!(cells.prod() <= kMaxGridCells)) {  // also catches infinite extents
+    throw std::invalid_argument(
+        "world '" + info_.name + "': its carved volume spans " + std::to_string(extent.x()) +
+        " x " + std::to_string(extent.y()) + " x " + std::to_string(extent.z()) +
+        " m, more than the " + std::to_string(static_cast<long>(kMaxGridCells)) + " cells of " +
+        std::to_string(config_.grid_cell_m) + " m its acceleration grid may have");
   }
+  for (int i = 0; i < 3; ++i) dims_[i] = static_cast<int>(cells[i]);
   const std::size_t n_cells = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
   std::vector<std::vector<std::uint32_t>> lists(n_cells);
   const double pad = 1e-6;
   for (std::size_t k = 0; k < prims_.size(); ++k) {
     const Aabb& b = prims_[k].aabb;
     Vec3i lo, hi;
+    // Clamped before the cast: a solid may reach far outside the grid (NaN: the first cell).
+    const auto cell = [&](double v, int i) {
+      const double f = std::floor((v - bounds_.min[i]) / config_.grid_cell_m);
+      return f >= dims_[i] - 1 ? dims_[i] - 1 : f >= 0.0 ? static_cast<int>(f) : 0;
+    };
     for (int i = 0; i < 3; ++i) {
-      lo[i] = std::clamp(
-          static_cast<int>(std::floor((b.min[i] - pad - bounds_.min[i]) / config_.grid_cell_m)), 0,
-          dims_[i] - 1);
-      hi[i] = std::clamp(
-          static_cast<int>(std::floor((b.max[i] + pad - bounds_.min[i]) / config_.grid_cell_m)), 0,
-          dims_[i] - 1);
+      lo[i] = cell(b.min[i] - pad, i);
+      hi[i] = cell(b.max[i] + pad, i);
     }
     if (b.max.x() < bounds_.min.x() || b.min.x() > bounds_.max.x() || b.max.y() < bounds_.min.y() ||
         b.min.y() > bounds_.max.y() || b.max.z() < bounds_.min.z() || b.min.z() > bounds_.max.z()) {

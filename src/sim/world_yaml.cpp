@@ -307,7 +307,11 @@ World parse(const YAML::Node& root, const std::string& file, const World::Config
     }
   }
   w.info().source = file;
-  w.finalize();
+  try {
+    w.finalize();
+  } catch (const std::invalid_argument& e) {  // e.g. a volume too large for the grid
+    throw std::runtime_error("world file '" + file + "': " + e.what());
+  }
   auto onFloor = [&](const Vec3d& p) {
     for (const GroundLevel& g : w.groundLevels(p.x(), p.y())) {
       if (std::abs(g.z_m - p.z()) < 0.3) return true;

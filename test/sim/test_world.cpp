@@ -282,5 +282,29 @@ TEST(WorldYaml, MalformedInputNamesFileAndKey) {
   }
 }
 
+// Found by fuzz_world (docs/fuzzing.md): a chamber spanning 2e9 m made World::finalize size its
+// acceleration grid from the extent (8e27 cells: std::length_error escaped the parser). Such a
+// world is refused with a runtime_error naming the file; a solid reaching far beyond the carved
+// volume is clamped into the grid before any cast, so it loads.
+TEST(WorldYaml, AVolumeTooLargeForTheGridIsRefusedAndAHugeSolidIsClamped) {
+  const std::string head = "name: x\nstart: {position: [0, 0, 0]}\n";
+  const std::string room = "chambers: [{min: [-1, -1, 0], max: [1, 1, 2]}]\n";
+  expectError(head + "chambers: [{min: [-1e9, -1e9, -1e9], max: [1e9, 1e9, 1e9]}]\n",
+              "acceleration grid");
+  expectError(head + "chambers: [{min: [-1, -1, 0], max: [1e300, 1, 2]}]\n", "acceleration grid");
+  // 5 km x 5 km (diagonally) x 4 m is 1e8 cells; 20 km straight along x would be 3.2e5.
+  expectError(head +
+                  "tunnels: [{points: [[0, 0, 0], [5000, 5000, 0]], width_m: 3, "
+                  "height_m: 3}]\n",
+              "acceleration grid");
+  // A boulder 2e12 m across whose top lies just under the chamber's floor.
+  const World w = World::fromYamlString(
+      head + room +
+      "rubble: [{shape: boulder, center: [0, 0, -1e12], radius_m: 999999999999.4}]\n");
+  EXPECT_EQ(w.numSolids(), 1u);
+  EXPECT_FALSE(w.isOccupied(Vec3d(0.0, 0.0, 1.0)));
+  EXPECT_NEAR(w.raycast(Vec3d(0.0, 0.0, 1.0), Vec3d(0, 0, -1), 5.0)->distance_m, 1.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace me

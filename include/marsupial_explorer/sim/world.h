@@ -90,7 +90,12 @@ class World {
   void addSolid(Primitive p, Material material);
   void addPatch(MaterialPatch patch);
   Info& info() { return info_; }
-  /// Builds the acceleration grid. Throws std::invalid_argument when nothing was carved.
+  /// The acceleration grid's size limit: the carved volume (plus margin) may span at most this
+  /// many cells of grid_cell_m (2^24: 1 km x 1 km x 16 m at 1 m), so a world file with absurd
+  /// coordinates is refused instead of allocating without bound.
+  static constexpr double kMaxGridCells = 16777216.0;
+  /// Builds the acceleration grid. Throws std::invalid_argument when nothing was carved or the
+  /// carved volume is larger than kMaxGridCells allow.
   void finalize();
 
   const Info& info() const { return info_; }
