@@ -1,6 +1,8 @@
 // PCD v0.7 reader of the cloud file loader (cloud_file_formats.h): the header is parsed and
 // checked here, never handed to PCL (whose reader crashes on empty or garbage files and
-// allocates whatever a header claims); PCL only decompresses binary_compressed data.
+// allocates whatever a header claims); PCL only decompresses binary_compressed data. Nothing is
+// allocated for the points before the file's size has been found to hold what the header claims
+// (for compressed data: at most 88 times the compressed bytes, LZF's largest expansion).
 #include "cloud_file_formats.h"
 
 #include <pcl/io/lzf.h>
@@ -19,6 +21,8 @@ namespace {
 
 constexpr std::uint64_t kMaxHeaderBytes = 64 * 1024;
 constexpr std::uint64_t kMaxPointBytes = 1 << 20;
+/// LZF expands at most 88 times: a 3-byte back reference copies at most 264 bytes.
+constexpr std::uint64_t kMaxLzfExpansion = 88;
 
 struct PcdField {
   std::string name;
@@ -181,7 +185,7 @@ std::string decompressed(const std::string& path, const PcdHeader& h, std::uint6
   std::memcpy(&compressed, sizes.data(), 4);
   std::memcpy(&raw, sizes.data() + 4, 4);
   const std::uint64_t need = h.points * h.point_bytes;
-  if (raw != need || compressed > data_bytes - 8) {
+  if (raw != need || compressed > data_bytes - 8 || raw > kMaxLzfExpansion * compressed) {
     throw CloudFileError(path, "PCD header claims " + std::to_string(h.points) + " points (" +
                                    std::to_string(need) + " bytes) but the compressed block says " +
                                    std::to_string(raw) + " bytes from " +
@@ -197,15 +201,18 @@ std::string decompressed(const std::string& path, const PcdHeader& h, std::uint6
   return out;
 }
 
-void readAscii(const std::string& path, const PcdHeader& h, std::uint64_t data_bytes,
-               const PcdField* x, const PcdField* y, const PcdField* z, const PcdField* in,
-               PointSink* sink) {
-  // Each value takes a character and a separator: a header claiming more cannot be true.
+/// Each ascii value takes a character and a separator: a header claiming more cannot be true.
+void checkAsciiSize(const std::string& path, const PcdHeader& h, std::uint64_t data_bytes) {
   if (h.points > 0 && data_bytes + 1 < 2 * h.points * h.values) {
     throw CloudFileError(path, "PCD header claims " + std::to_string(h.points) + " points of " +
                                    std::to_string(h.values) + " values but the file has only " +
                                    std::to_string(data_bytes) + " bytes of ascii data");
   }
+}
+
+void readAscii(const std::string& path, const PcdHeader& h, std::uint64_t data_bytes,
+               const PcdField* x, const PcdField* y, const PcdField* z, const PcdField* in,
+               PointSink* sink) {
   const std::string text = readBytes(path, h.data_begin, data_bytes);
   std::istringstream lines(text);
   std::string line;
@@ -255,15 +262,18 @@ CloudFile readPcd(const std::string& path, std::uint64_t file_bytes,
   CloudFile out;
   out.rows = static_cast<int>(h.height);
   out.cols = static_cast<int>(h.width);
-  PointSink sink(limits, in != nullptr, static_cast<std::size_t>(h.points), &out);
   const std::uint64_t data_bytes = file_bytes - h.data_begin;
+  // The points are reserved only once the file's size has been found to hold them.
   if (h.data == "ascii") {
+    checkAsciiSize(path, h, data_bytes);
+    PointSink sink(limits, in != nullptr, static_cast<std::size_t>(h.points), &out);
     readAscii(path, h, data_bytes, x, y, z, in, &sink);
     return out;
   }
   const bool soa = h.data == "binary_compressed";
   const std::string data =
       soa ? decompressed(path, h, data_bytes) : binaryRecords(path, h, data_bytes);
+  PointSink sink(limits, in != nullptr, static_cast<std::size_t>(h.points), &out);
   // Where value 0 of field f of point i is: AoS offset + i * point_bytes, or SoA block + i * size.
   const auto at = [&](const PcdField& f, std::uint64_t i) {
     const std::uint64_t stride = f.size * f.count;

@@ -16,6 +16,23 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+// The largest single allocation of this test binary since the last reset: operator new is
+// replaced (for the whole binary; the default new[] calls it too).
+static std::atomic<std::size_t> g_largest_allocation{0};
+void* operator new(std::size_t n) {
+  std::size_t seen = g_largest_allocation.load();
+  while (n > seen && !g_largest_allocation.compare_exchange_weak(seen, n)) {
+  }
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 namespace me {
 namespace {
 
@@ -202,6 +219,36 @@ TEST_F(CloudFileTest, BytesAfterBinaryPcdDataAreIgnoredAndOneMissingByteIsNot) {
   std::ofstream(path("g.pcd"), std::ios::trunc | std::ios::binary) << s.substr(0, s.size() - 1);
   EXPECT_NE(errorOf(path("g.pcd")).find("95 bytes after its header (truncated)"), std::string::npos)
       << errorOf(path("g.pcd"));
+}
+
+// Found by fuzz_pcd (docs/fuzzing.md): a PCD of a few hundred bytes whose header claims 40
+// million points (within the 50 million limit) had its points reserved (~640 MB) before the file's
+// size was compared with the claim, and a binary_compressed one had its decompressed size (~640
+// MB) allocated and zeroed from a 40-byte compressed block. Both are refused before any large
+// allocation now.
+TEST_F(CloudFileTest, ALyingHeaderIsRefusedBeforeAnyLargeAllocation) {
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+      "WIDTH 40000000\nHEIGHT 1\nPOINTS 40000000\n";
+  std::ofstream(path("claims_ascii.pcd")) << head << "DATA ascii\n1 2 3 4\n";
+  std::ofstream(path("claims_binary.pcd"), std::ios::binary) << head << "DATA binary\n"
+                                                             << std::string(64, '\0');
+  std::string lzf(40, '\0');
+  for (int i = 0; i < 40; i += 4) lzf[i] = 2;  // literal runs of 3 bytes: valid LZF
+  const std::uint32_t sizes[2] = {40, 40000000u * 16u};
+  std::ofstream(path("claims_compressed.pcd"), std::ios::binary)
+      << head << "DATA binary_compressed\n"
+      << std::string(reinterpret_cast<const char*>(sizes), 8) << lzf;
+  const std::pair<const char*, const char*> cases[] = {
+      {"claims_ascii.pcd", "bytes of ascii data"},
+      {"claims_binary.pcd", "(truncated)"},
+      {"claims_compressed.pcd", "the compressed block says 640000000 bytes from 40"}};
+  for (const auto& [name, why] : cases) {
+    g_largest_allocation = 0;
+    const std::string e = errorOf(path(name));
+    EXPECT_NE(e.find(why), std::string::npos) << name << ": " << e;
+    EXPECT_LT(g_largest_allocation.load(), std::size_t{1} << 20) << name;
+  }
 }
 
 // Seeded byte-level mutations of valid files (bytes overwritten, files cut short): each one
