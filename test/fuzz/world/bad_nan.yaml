@@ -1,0 +1,4 @@
+name: tiny
+start: {position: [1.0, 0.0, 0.0]}
+tunnels:
+  - {points: [[0, 0, 0], [6, 0, 0]], width_m: .nan, height_m: 2.5}
