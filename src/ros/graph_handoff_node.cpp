@@ -4,9 +4,11 @@
 #include "marsupial_explorer/handoff/graph_transform.h"
 #include "marsupial_explorer/ros/cloud_decode.h"
 #include "marsupial_explorer/ros/conversions.h"
+#include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/handoff_log.h"
 #include "marsupial_explorer/ros/param_reader.h"
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <marsupial_explorer/DeploymentZone.h>
 #include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/NavigationGraph.h>
@@ -30,6 +32,7 @@ void GraphHandoffNode::Config::validate() const {
   check(max_scan_age_s, GT, 0.0, "max_scan_age_s");
   check(scan_queue_size, GT, 0, "scan_queue_size");
   check(remembered_ids, GT, 0, "remembered_ids");
+  check(diagnostics_rate_hz, GT, 0.0, "diagnostics_rate_hz");
 }
 
 namespace {
@@ -97,7 +100,8 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       .optional("publish_tf", &config_.publish_tf)
       .optional("max_scan_age_s", &config_.max_scan_age_s)
       .optional("scan_queue_size", &config_.scan_queue_size)
-      .optional("remembered_ids", &config_.remembered_ids);
+      .optional("remembered_ids", &config_.remembered_ids)
+      .optional("diagnostics_rate_hz", &config_.diagnostics_rate_hz);
   ScanColocalizerConfig colocalizer;
   readColocalizer(params, &colocalizer);
   HandoffLimits limits;
@@ -118,6 +122,7 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
   graph_pub_ = nh.advertise<mmsg::NavigationGraph>("unified_graph", 1, true);
   zone_pub_ = nh.advertise<mmsg::DeploymentZone>("deployment_zone", 1, true);
   log_pub_ = nh.advertise<mmsg::HandoffLog>("handoff_log", 20);
+  diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
   // The scan waits in the filter until TF can move it into aerial_frame; the callback then runs
   // on this node's queue, and the services are never held behind a TF wait.
   scan_sub_.subscribe(nh, "points", 2);
@@ -132,6 +137,8 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
       });
   colocalize_srv_ = nh.advertiseService("colocalize", &GraphHandoffNode::colocalize, this);
   handoff_srv_ = nh.advertiseService("handoff_graph", &GraphHandoffNode::handoffGraph, this);
+  diagnostics_timer_ = nh.createTimer(ros::Duration(1.0 / config_.diagnostics_rate_hz),
+                                      [this](const ros::TimerEvent&) { publishDiagnostics(); });
   ROS_INFO("graph handoff: graphs in '%s' -> '%s' (%s)", config_.map_frame.c_str(),
            config_.aerial_frame.c_str(),
            T_map_aerial_ ? "prior transform set" : "waiting for co-localization");
@@ -161,14 +168,18 @@ void GraphHandoffNode::scanCallback(const sensor_msgs::PointCloud2::ConstPtr& ms
     why = e.what();
   }
   if (!why.empty()) {  // the latest good scan stays
-    ROS_WARN_THROTTLE(5.0, "aerial scan dropped (%zu so far): %s", ++scans_dropped_, why.c_str());
+    // Counted outside the macro: a throttled ROS_WARN evaluates its arguments only when it prints.
+    const std::size_t dropped = ++scans_dropped_;
+    ROS_WARN_THROTTLE(5.0, "aerial scan dropped (%zu so far): %s", dropped, why.c_str());
     return;
   }
   aerial_scan_ = std::move(scan);
+  ++scans_accepted_;
   aerial_scan_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
 }
 
 bool GraphHandoffNode::colocalize(mmsg::Colocalize::Request& req, mmsg::Colocalize::Response& res) {
+  ++colocalize_calls_;
   res.success = false;
   if (req.scan.header.frame_id != config_.map_frame) {
     res.message = "refused: the ground scan is in '" + req.scan.header.frame_id + "', not '" +
@@ -181,11 +192,13 @@ bool GraphHandoffNode::colocalize(mmsg::Colocalize::Request& req, mmsg::Colocali
                   std::to_string(config_.max_scan_age_s) + " s";
   }
   if (!res.message.empty()) {
+    ++colocalize_refused_;
     ROS_WARN("colocalize %s", res.message.c_str());
     return true;
   }
   std::vector<Vec3f> ground;
   if (const std::string why = cloudPoints(req.scan, Transform::Identity(), &ground); !why.empty()) {
+    ++colocalize_refused_;
     res.message = "refused: the ground scan is malformed: " + why;
     ROS_WARN("colocalize %s", res.message.c_str());
     return true;
@@ -197,6 +210,7 @@ bool GraphHandoffNode::colocalize(mmsg::Colocalize::Request& req, mmsg::Colocali
   res.message = r.message + " (" + std::to_string(r.time_s) + " s)";
   res.T_map_aerialodom = me::toMsg(r.T_target_source);
   if (!r.success) {
+    ++colocalize_failed_;
     ROS_WARN("colocalize %s", res.message.c_str());
     return true;
   }
@@ -278,12 +292,48 @@ std::uint32_t GraphHandoffNode::apply(const HandoffRequest& request) {
 
 void GraphHandoffNode::log(const mmsg::HandoffGraph::Request& req, const HandoffResponse& response,
                            std::uint8_t outcome) {
+  switch (outcome) {
+    case mmsg::HandoffLog::ACCEPTED:
+      ++handoffs_accepted_;
+      break;
+    case mmsg::HandoffLog::REPEATED:
+      ++handoffs_repeated_;
+      break;
+    default:
+      ++handoffs_refused_;
+  }
   // The map stays on the ground robot: its size arrives as a number in the request.
   log_pub_.publish(makeHandoffLog(req, outcome, response.message, "aerial",
                                   response.frontiers_accepted, 0, req.map_bytes));
   ROS_INFO("handoff %lu %s (call %zu, %s): %s", static_cast<unsigned long>(req.id),
            handoffOutcomeName(outcome), handoffs_,
            colocalized_ ? "co-localized" : "prior transform", response.message.c_str());
+}
+
+void GraphHandoffNode::publishDiagnostics() {
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  diagnostic_msgs::DiagnosticStatus s;
+  s.name = ros::this_node::getName() + ": graph handoff";
+  s.hardware_id = config_.aerial_frame;
+  const bool drops = scans_dropped_ > 0 || handoffs_refused_ > 0 || colocalize_refused_ > 0;
+  s.level = drops ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+  s.message = colocalized_    ? "co-localized"
+              : T_map_aerial_ ? "prior transform"
+                              : "not co-localized";
+  auto add = [&s](const std::string& key, double v) { addValue(&s, key, v); };
+  add("scans_accepted", scans_accepted_);
+  add("scans_dropped", scans_dropped_.load());
+  add("aerial_scan_points", aerial_scan_.size());
+  add("handoff_calls", handoffs_);
+  add("handoffs_accepted", handoffs_accepted_);
+  add("handoffs_refused", handoffs_refused_);
+  add("handoffs_repeated", handoffs_repeated_);
+  add("colocalize_calls", colocalize_calls_);
+  add("colocalize_refused", colocalize_refused_);
+  add("colocalize_failed", colocalize_failed_);
+  array.status.push_back(s);
+  diagnostics_pub_.publish(array);
 }
 
 }  // namespace me

@@ -4,9 +4,11 @@
 // (HandoffGraph.srv: validated whole, idempotent by handoff id, transformed into aerial_frame).
 // Publishes the accepted graph on `unified_graph` and the deployment zone on `deployment_zone`
 // (both latched, for the aerial planner) and one record per handoff call on `handoff_log`
-// (marsupial_explorer/HandoffLog). Callbacks run on the single ROS spinner thread; an aerial scan
-// waits for its TF in a tf2_ros::MessageFilter, so no callback ever blocks on TF (a blocking wait
-// on simulated time stalls the services while the clock's publisher waits for one of them).
+// (marsupial_explorer/HandoffLog), and its counts on `/diagnostics` (scans accepted and dropped,
+// handoff and colocalize calls by outcome) every 1 / diagnostics_rate_hz s. Callbacks run on the
+// single ROS spinner thread; an aerial scan waits for its TF in a tf2_ros::MessageFilter, so no
+// callback ever blocks on TF (a blocking wait on simulated time stalls the services while the
+// clock's publisher waits for one of them).
 #pragma once
 
 #include "marsupial_explorer/handoff/handoff_registry.h"
@@ -43,6 +45,7 @@ class GraphHandoffNode {
     double max_scan_age_s = 30.0;  //!< an older aerial scan is not used to co-localize [s]
     int scan_queue_size = 5;       //!< aerial scans held while their TF has not arrived
     int remembered_ids = 1024;     //!< handoff ids whose answer is kept
+    double diagnostics_rate_hz = 1.0;  //!< /diagnostics rate [Hz], > 0
     void validate() const;
   };
 
@@ -60,6 +63,7 @@ class GraphHandoffNode {
   std::optional<Transform> aerialFromMap(std::string* why) const;
   void log(const ::marsupial_explorer::HandoffGraph::Request& req, const HandoffResponse& response,
            std::uint8_t outcome);
+  void publishDiagnostics();
 
   Config config_;
   std::unique_ptr<ScanColocalizer> colocalizer_;
@@ -70,8 +74,9 @@ class GraphHandoffNode {
   message_filters::Subscriber<sensor_msgs::PointCloud2> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> scan_filter_;
   std::atomic<std::size_t> scans_dropped_{0};  //!< no TF in time, malformed, or no finite point
-  ros::Publisher graph_pub_, zone_pub_, log_pub_;
+  ros::Publisher graph_pub_, zone_pub_, log_pub_, diagnostics_pub_;
   ros::ServiceServer colocalize_srv_, handoff_srv_;
+  ros::Timer diagnostics_timer_;
 
   std::vector<Vec3f> aerial_scan_;  //!< latest scan from `points`, in aerial_frame
   ros::Time aerial_scan_stamp_;
@@ -79,6 +84,9 @@ class GraphHandoffNode {
   bool colocalized_ = false;
   Transform T_aerial_map_apply_ = Transform::Identity();  //!< used by apply() during a handoff
   std::size_t handoffs_ = 0;
+  std::size_t scans_accepted_ = 0;
+  std::size_t handoffs_accepted_ = 0, handoffs_refused_ = 0, handoffs_repeated_ = 0;
+  std::size_t colocalize_calls_ = 0, colocalize_refused_ = 0, colocalize_failed_ = 0;
 };
 
 }  // namespace me
