@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace me {
 
@@ -108,6 +110,11 @@ void WorldBuilder::addWallBlocks(const TunnelSpec& t, const Vec3d& a, const Vec3
       const double y = side * (hw - depth + 0.5 * thickness);
       p.center = a + R * Vec3d(s + 0.5 * block_len, y, 0.5 * (z0 + z1));
       const Vec3d behind = a + R * Vec3d(s + 0.5 * block_len, side * (hw + 0.1), 0.5 * (z0 + z1));
+      if (wall_blocks_.size() >= kMaxWallBlocks) {
+        throw std::invalid_argument("tunnel '" + t.name + "': its rough walls need more than " +
+                                    std::to_string(kMaxWallBlocks) + " blocks (a segment of " +
+                                    std::to_string(length) + " m)");
+      }
       wall_blocks_.push_back({p, t.walls, behind});
       s += block_len + rng_.uniform(0.1, 0.8);
     }

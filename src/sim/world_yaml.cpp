@@ -23,6 +23,11 @@ class MapReader {
   ~MapReader() noexcept(false) {
     if (std::uncaught_exceptions() > 0) return;
     for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) {  // e.g. `[1, 2]: x`: no key of the format is a list or a map
+        fail(
+            path_.empty() ? "(top level)" : path_,
+            "has a key that is not a name (line " + std::to_string(kv.first.Mark().line + 1) + ")");
+      }
       const std::string key = kv.first.as<std::string>();
       if (!read_.count(key)) fail(child(key), "is not a known key");
     }
@@ -153,7 +158,11 @@ void readTunnels(MapReader& top, WorldBuilder& b) {
     t.walls = r.material("wall_material", Material::kRock);
     tunnels.push_back(std::move(t));
   }
-  b.addTunnels(tunnels);
+  try {
+    b.addTunnels(tunnels);
+  } catch (const std::invalid_argument& e) {  // e.g. too long to build its rough walls
+    top.fail("tunnels", e.what());
+  }
 }
 
 void readVolumes(MapReader& top, WorldBuilder& b) {
@@ -371,7 +380,12 @@ World World::fromYamlString(const std::string& yaml, const std::string& source,
     throw std::runtime_error("world file '" + source + "': YAML syntax error at line " +
                              std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  return parse(root, source, config);
+  try {
+    return parse(root, source, config);
+  } catch (const YAML::Exception& e) {  // whatever MapReader did not turn into a key's error
+    throw std::runtime_error("world file '" + source + "': at line " +
+                             std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
 }
 
 World World::fromYamlFile(const std::string& path, const Config& config) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
@@ -297,6 +298,20 @@ TEST(WorldYaml, AVolumeTooLargeForTheGridIsRefusedAndAHugeSolidIsClamped) {
                   "tunnels: [{points: [[0, 0, 0], [5000, 5000, 0]], width_m: 3, "
                   "height_m: 3}]\n",
               "acceleration grid");
+  // Found by fuzz_world: one segment of a rough tunnel 4.4e8 m long, whose wall blocks (one per
+  // metre or so) ran out of memory before the grid was sized. Refused within a second.
+  const auto t0 = std::chrono::steady_clock::now();
+  expectError(head +
+                  "tunnels: [{points: [[0, 0, 0], [7, 0, -444444444]], width_m: 4, "
+                  "height_m: 2.6, wall_roughness_m: 0.08}]\n",
+              "key 'tunnels' tunnel 'tunnels[0]': its rough walls need more than 20000 blocks");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  // Found by fuzz_world: a list used as a key (`[1, 2]: x`) let yaml-cpp's conversion error
+  // escape without the file's name.
+  expectError(
+      head + room +
+          "checkpoints: [{name: c, position: [0, 0, 0], ground_reachable: true, [1, 2]: 3}]\n",
+      "key 'checkpoints[0]' has a key that is not a name (line 4)");
   // A boulder 2e12 m across whose top lies just under the chamber's floor.
   const World w = World::fromYamlString(
       head + room +

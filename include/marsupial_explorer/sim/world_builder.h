@@ -68,8 +68,14 @@ class WorldBuilder {
   void setSeed(std::uint64_t seed) { rng_ = SplitMix64(seed * 0x2545F4914F6CDD1Dull + 17); }
   World& world() { return *world_; }
 
+  /// Rough walls of all tunnels together may have at most this many blocks (a block is 0.3-1 m
+  /// long, a gap 0.1-0.8 m, on both walls: about 10 km of rough tunnel), so an absurd tunnel is
+  /// refused before it allocates without bound.
+  static constexpr std::size_t kMaxWallBlocks = 20000;
+
   /// One oriented box per segment, a cylinder at every vertex (rounded joints and dead ends) and,
-  /// with roughness, blocks protruding from the walls.
+  /// with roughness, blocks protruding from the walls. Throws std::invalid_argument when the
+  /// walls would need more than kMaxWallBlocks blocks.
   void addTunnel(const TunnelSpec& t) { addTunnels({t}); }
   /// The tunnels of a world, together: a vertex's joint cylinder is lifted to the floor of the
   /// steepest segment that starts or ends at that point, in any of the tunnels (a flat tunnel
