@@ -88,11 +88,14 @@ foreach(module sim elevation semantics tsdf planning handoff mission evaluation)
   include(cmake/me_${module}.cmake OPTIONAL)
 endforeach()
 
-# Fault test of the nodes of every module (issue 21, test/rostest/node_faults.test): malformed and
-# mutated messages for each; the libFuzzer harnesses of test/fuzz are built by scripts/fuzz.
+# Fault tests (issue 21): malformed and mutated messages for the nodes of every module
+# (node_faults.test), a TSDF node killed mid-run and respawned from its autosave
+# (tsdf_restart.test); the libFuzzer harnesses of test/fuzz are built by scripts/fuzz.
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/node_faults.test DEPENDENCIES elevation_mapping_node
     semantic_fusion_node trav_tsdf_node graph_planner_node graph_handoff_node
+    ${PROJECT_NAME}_generate_messages_py)
+  add_rostest(test/rostest/tsdf_restart.test DEPENDENCIES trav_tsdf_node
     ${PROJECT_NAME}_generate_messages_py)
 endif()
 

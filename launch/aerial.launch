@@ -22,6 +22,8 @@
                                workspace's devel/env.sh (roslaunch starts nodes there over ssh)
          rviz          false   start rviz with rviz/aerial.rviz (on this machine)
          points        lidar/points  the drone's LiDAR topic (relative to /aerial)
+         tsdf_autosave_period_s  60  the TSDF is saved this often (wall s, 0 = off) to a file of
+                               this launch and reloaded when trav_tsdf_node respawns after a crash
   -->
   <arg name="use_sim_time" default="false"/>
   <arg name="machine" default="aerial"/>
@@ -29,6 +31,7 @@
   <arg name="env_loader" default=""/>
   <arg name="rviz" default="false"/>
   <arg name="points" default="lidar/points"/>
+  <arg name="tsdf_autosave_period_s" default="60.0"/>
 
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
   <!-- env-loader only when given: roslaunch needs none for a local machine. -->
@@ -37,9 +40,13 @@
   <machine name="$(arg machine)" address="$(arg address)" unless="$(eval env_loader != '')"/>
 
   <group ns="aerial">
+    <!-- A crashed TSDF restarts and reloads its last autosave. The handoff stays required: a
+         restart would lose the co-localization and the answered handoff ids. -->
     <node machine="$(arg machine)" pkg="marsupial_explorer" type="trav_tsdf_node"
-          name="trav_tsdf" output="screen">
+          name="trav_tsdf" output="screen" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find marsupial_explorer)/config/aerial/tsdf.yaml"/>
+      <param name="autosave_period_s" value="$(arg tsdf_autosave_period_s)"/>
+      <param name="autosave_path" value="$(optenv ROS_HOME /tmp)/$(anon aerial_trav_tsdf).tsdf"/>
       <remap from="lidar/points" to="$(arg points)"/>
     </node>
 

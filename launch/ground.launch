@@ -25,6 +25,8 @@
          labels        camera/labels/image_raw  label_image only: the label topic (make_bag's
                                ground truth: /ground_truth/class_image)
          handoff_service  /aerial/handoff_graph   the aerial robot's HandoffGraph service
+         tsdf_autosave_period_s  60  the TSDF is saved this often (wall s, 0 = off) to a file of
+                               this launch and reloaded when trav_tsdf_node respawns after a crash
   -->
   <arg name="use_sim_time" default="false"/>
   <arg name="machine" default="ground"/>
@@ -35,6 +37,7 @@
   <arg name="segmenter" default="onnx"/>
   <arg name="labels" default="camera/labels/image_raw"/>
   <arg name="handoff_service" default="/aerial/handoff_graph"/>
+  <arg name="tsdf_autosave_period_s" default="60.0"/>
 
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
   <!-- env-loader only when given: roslaunch needs none for a local machine. -->
@@ -68,9 +71,13 @@
       <remap from="labels/image_raw" to="$(arg labels)"/>
     </node>
 
+    <!-- A crashed TSDF restarts and reloads its last autosave (at most one period of mapping
+         lost); the planner's mirror gets the full map again. -->
     <node machine="$(arg machine)" pkg="marsupial_explorer" type="trav_tsdf_node"
-          name="trav_tsdf" output="screen">
+          name="trav_tsdf" output="screen" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find marsupial_explorer)/config/ground/tsdf.yaml"/>
+      <param name="autosave_period_s" value="$(arg tsdf_autosave_period_s)"/>
+      <param name="autosave_path" value="$(optenv ROS_HOME /tmp)/$(anon ground_trav_tsdf).tsdf"/>
       <param name="world_frame" value="$(arg map_frame)"/>
       <param name="sensor_frame" value="ground/lidar"/>
       <param name="use_traversability" value="true"/>

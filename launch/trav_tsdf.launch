@@ -10,11 +10,17 @@
   <arg name="params" default="$(find marsupial_explorer)/config/ground/tsdf.yaml"/>
   <arg name="sensor_frame" default="$(arg ns)/lidar"/>
   <arg name="use_traversability" default="true"/>
+  <!-- Respawned after a crash, the node reloads its last autosave (0: no autosave). -->
+  <arg name="autosave_period_s" default="0.0"/>
+  <arg name="autosave_path" default="$(optenv ROS_HOME /tmp)/$(anon trav_tsdf).tsdf"/>
   <group ns="$(arg ns)">
-    <node pkg="marsupial_explorer" type="trav_tsdf_node" name="trav_tsdf" output="screen">
+    <node pkg="marsupial_explorer" type="trav_tsdf_node" name="trav_tsdf" output="screen"
+          respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(arg params)"/>
       <param name="sensor_frame" value="$(arg sensor_frame)"/>
       <param name="use_traversability" value="$(arg use_traversability)"/>
+      <param name="autosave_period_s" value="$(arg autosave_period_s)"/>
+      <param name="autosave_path" value="$(arg autosave_path)"/>
     </node>
   </group>
 </launch>

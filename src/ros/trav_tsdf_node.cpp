@@ -12,6 +12,8 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include <unistd.h>
+
 #include <cstring>
 #include <sstream>
 
@@ -57,7 +59,9 @@ TravTsdfNode::Config readConfig(ParamReader& p) {
       .optional("clear_unknown/radius_m", &c.clear_unknown.radius_m)
       .optional("clear_unknown/z_min_m", &c.clear_unknown.z_min_m)
       .optional("clear_unknown/z_max_m", &c.clear_unknown.z_max_m)
-      .optional("base_frame", &c.base_frame);
+      .optional("base_frame", &c.base_frame)
+      .optional("autosave_period_s", &c.autosave_period_s)
+      .optional("autosave_path", &c.autosave_path);
   c.validate();
   return c;
 }
@@ -89,6 +93,9 @@ void TravTsdfNode::Config::validate() const {
   range_image.validate();
   clear_unknown.validate();
   if (clear_unknown.enabled()) checkNotEmpty(base_frame, "base_frame (clear_unknown/radius_m > 0)");
+  check(autosave_period_s, GE, 0.0, "autosave_period_s");
+  if (autosave_period_s > 0.0)
+    checkNotEmpty(autosave_path, "autosave_path (autosave_period_s > 0)");
 }
 
 TravTsdfNode::TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
@@ -98,6 +105,7 @@ TravTsdfNode::TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
   params.warnUnknown();
   layer_ = std::make_unique<Layer>(config_.layer);
   integrator_ = makeTsdfIntegrator(config_.integrator, layer_.get());
+  restoreAutosave();
 
   blocks_pub_ = nh.advertise<mmsg::VoxelBlockArray>(
       "tsdf_blocks", 5, [this](const ros::SingleSubscriberPublisher& p) { onBlocksSubscriber(p); },
@@ -117,10 +125,47 @@ TravTsdfNode::TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
                                [this](const ros::TimerEvent&) { publishMesh(); });
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0 / config_.diagnostics_rate_hz),
                                       [this](const ros::TimerEvent&) { publishDiagnostics(); });
+  if (config_.autosave_period_s > 0.0) {  // wall time: what a crash loses is real time
+    autosave_timer_ = nh.createWallTimer(ros::WallDuration(config_.autosave_period_s),
+                                         [this](const ros::WallTimerEvent&) { autosave(); });
+  }
   ROS_INFO("trav_tsdf: %.3f m voxels (%d per block side), %s integration from '%s' in '%s'",
            config_.layer.voxel_size_m, config_.layer.voxels_per_side,
            config_.integrator.method.c_str(), cloud_sub_.getTopic().c_str(),
            config_.world_frame.c_str());
+}
+
+void TravTsdfNode::restoreAutosave() {
+  if (config_.autosave_path.empty() || ::access(config_.autosave_path.c_str(), F_OK) != 0) return;
+  try {
+    Layer loaded(config_.layer);
+    loadLayer(config_.autosave_path, &loaded);
+    if (loaded.voxelSize() != layer_->voxelSize() ||
+        loaded.voxelsPerSide() != layer_->voxelsPerSide()) {
+      throw MapIoError("it has another voxel or block size");
+    }
+    *layer_ = std::move(loaded);  // the integrator keeps pointing at *layer_
+    restored_blocks_ = layer_->blockCount();
+    full_map_pending_ = occupied_changed_ = mesh_changed_ = true;
+    ROS_INFO("trav_tsdf: restored %zu blocks from the autosave '%s'", restored_blocks_,
+             config_.autosave_path.c_str());
+  } catch (const std::exception& e) {  // a bad autosave never stops the node: it starts empty
+    ROS_WARN("trav_tsdf: autosave '%s' not restored, starting with an empty map: %s",
+             config_.autosave_path.c_str(), e.what());
+  }
+}
+
+void TravTsdfNode::autosave() {
+  if (!autosave_pending_) return;
+  try {
+    saveLayer(*layer_, config_.autosave_path);  // atomic: a crash mid-save keeps the last one
+    autosave_pending_ = false;
+    ++autosaves_;
+  } catch (const std::exception& e) {
+    ++autosave_failures_;
+    ROS_WARN_THROTTLE(60.0, "trav_tsdf: autosave failed (%zu so far): %s", autosave_failures_,
+                      e.what());
+  }
 }
 
 void TravTsdfNode::drop(const std::string& reason, const std::string& detail) {
@@ -187,7 +232,7 @@ void TravTsdfNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg) 
   }
   ++integrated_;
   last_stamp_ = msg->header.stamp;
-  occupied_changed_ = mesh_changed_ = true;
+  occupied_changed_ = mesh_changed_ = autosave_pending_ = true;
 }
 
 mmsg::VoxelBlockArray TravTsdfNode::blocksMsg(bool full_map, bool clear_changed) {
@@ -303,6 +348,9 @@ void TravTsdfNode::publishDiagnostics() {
   add("bytes", layer_->memoryBytes());
   add("block_messages", block_msgs_);
   add("unknown_voxels_cleared", voxels_cleared_);
+  add("autosaves", autosaves_);
+  add("autosave_failures", autosave_failures_);
+  add("restored_blocks", restored_blocks_);
   array.status.push_back(s);
   diagnostics_pub_.publish(array);
 }
@@ -331,7 +379,7 @@ bool TravTsdfNode::loadMap(mmsg::LoadMap::Request& req, mmsg::LoadMap::Response&
                        std::to_string(layer_->voxelsPerSide()));
     }
     *layer_ = std::move(loaded);  // the integrator keeps pointing at *layer_
-    full_map_pending_ = occupied_changed_ = mesh_changed_ = true;
+    full_map_pending_ = occupied_changed_ = mesh_changed_ = autosave_pending_ = true;
     res.success = true;
     res.message = "loaded " + std::to_string(layer_->blockCount()) + " blocks from " + req.path;
   } catch (const std::exception& e) {
@@ -343,7 +391,7 @@ bool TravTsdfNode::loadMap(mmsg::LoadMap::Request& req, mmsg::LoadMap::Response&
 
 bool TravTsdfNode::clearMap(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   layer_->clear();
-  full_map_pending_ = occupied_changed_ = mesh_changed_ = true;
+  full_map_pending_ = occupied_changed_ = mesh_changed_ = autosave_pending_ = true;
   res.success = true;
   res.message = "map cleared";
   return true;

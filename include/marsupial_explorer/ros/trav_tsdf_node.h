@@ -6,7 +6,9 @@
 // map to each new subscriber and after a load or clear), `occupied_voxels` (PointCloud2 x y z
 // traversability), `mesh` (Marker triangle list coloured by T^s) and `/diagnostics`. Services
 // `save_map`, `load_map` (SaveMap / LoadMap), `clear_map` (Trigger), `export_octomap` (SaveMap,
-// path of the .bt). Callbacks run on the single ROS spinner thread.
+// path of the .bt). With autosave_period_s > 0 the map is saved atomically to autosave_path while
+// it changes and reloaded from there at start, so a respawned node resumes the map it had.
+// Callbacks run on the single ROS spinner thread.
 #pragma once
 
 #include "marsupial_explorer/common/scoped_timer.h"
@@ -62,6 +64,10 @@ class TravTsdfNode {
     //! never-observed voxels around the robot set free after each scan (off when radius 0)
     UnknownClearingConfig clear_unknown;
     std::string base_frame;  //!< the robot's base frame, needed when clear_unknown is on
+    //! the map is saved atomically to autosave_path every this many wall seconds when it changed
+    //! (0: off), and reloaded from there when the node starts (e.g. respawned after a crash)
+    double autosave_period_s = 0.0;
+    std::string autosave_path;  //!< needed when autosave_period_s > 0
     void validate() const;
   };
 
@@ -75,6 +81,8 @@ class TravTsdfNode {
   void publishMesh();
   void publishDiagnostics();
   void onBlocksSubscriber(const ros::SingleSubscriberPublisher& pub);
+  void restoreAutosave();
+  void autosave();
   ::marsupial_explorer::VoxelBlockArray blocksMsg(bool full_map, bool clear_changed);
   bool saveMap(::marsupial_explorer::SaveMap::Request& req,
                ::marsupial_explorer::SaveMap::Response& res);
@@ -94,12 +102,15 @@ class TravTsdfNode {
   ros::Publisher blocks_pub_, occupied_pub_, mesh_pub_, diagnostics_pub_;
   ros::ServiceServer save_srv_, load_srv_, clear_srv_, export_srv_;
   ros::Timer publish_timer_, mesh_timer_, diagnostics_timer_;
+  ros::WallTimer autosave_timer_;
 
   ros::Time last_stamp_;
   bool full_map_pending_ = false;  //!< the next tsdf_blocks replaces the receivers' maps
   bool occupied_changed_ = false, mesh_changed_ = false;
   std::size_t clouds_ = 0, integrated_ = 0, points_ = 0, block_msgs_ = 0, voxels_cleared_ = 0;
   std::size_t points_nonfinite_ = 0;  //!< dropped by the decoder for a NaN / inf x, y, z
+  bool autosave_pending_ = false;     //!< the map changed since the last autosave
+  std::size_t autosaves_ = 0, autosave_failures_ = 0, restored_blocks_ = 0;
   TsdfIntegrationStats last_stats_;
   TimingStats integrate_time_;
   static constexpr double kErrorPeriodS = 5.0;  //!< one error line per cause per period
