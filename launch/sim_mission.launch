@@ -11,7 +11,8 @@
          rate         1.0     target real-time factor (slower when the CPU cannot keep up)
          endurance_s  480     the drone's flight time budget [s]
          duration_s   0       simulated seconds after which the mission ends (0 = never)
-         segmenter    label_image  ground truth classes (/ground_truth/class_image) or onnx
+         segmenter    onnx    the shipped network (models/), as on a robot; label_image: the
+                              simulator's ground-truth classes (/ground_truth/class_image)
          rviz         false   rviz with rviz/mission.rviz
          record_bag   ""      a bag path: record the mission (poses, commands, graphs, status)
          record_sensors false  also record the LiDAR clouds and camera images (large)
@@ -29,7 +30,7 @@
   <arg name="rate" default="1.0"/>
   <arg name="endurance_s" default="480.0"/>
   <arg name="duration_s" default="0.0"/>
-  <arg name="segmenter" default="label_image"/>
+  <arg name="segmenter" default="onnx"/>
   <arg name="rviz" default="false"/>
   <arg name="record_bag" default=""/>
   <arg name="record_sensors" default="false"/>
