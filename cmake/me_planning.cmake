@@ -12,6 +12,7 @@ add_library(me_planning
   src/planning/hierarchical_planner.cpp
   src/planning/indexed_graph.cpp
   src/planning/local_graph.cpp
+  src/planning/overhead_opening.cpp
   src/planning/path_clustering.cpp
   src/planning/point_index.cpp
   src/planning/stall_monitor.cpp
@@ -50,7 +51,8 @@ if(TARGET me_elevation AND TARGET me_tsdf)
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   me_add_gtest(test_planning_maps test/planning/test_map_adapters.cpp
-    test/planning/test_floor_clearance.cpp LIBS me_planning_maps)
+    test/planning/test_floor_clearance.cpp test/planning/test_overhead_opening.cpp
+    LIBS me_planning_maps)
   # The planner on maps built from simulated scans (issue 7's three worlds, 10 seeds each).
   if(TARGET me_sim)
     me_add_gtest(test_planner_sim test/planning/test_planner_sim.cpp LIBS me_planning_maps me_sim)

@@ -23,6 +23,12 @@ footprint_length_m: 0.99       # Husky bounding box B_G (paper §III-A)
 footprint_width_m: 0.67
 beyond_floor_ahead_m: 1.0      # Φ past a floor's end (a ledge, a pit): the drone's view 1 m out over the edge...
 beyond_floor_pitch_rad: 0.7854 # ...looking down 45°, into the shadow the edge casts for the Husky's LiDAR
+overhead:                      # openings overhead (a shaft): the drone's view up into them, a barrier for the Husky
+  enabled: true
+  ring_inner_m: 1.5            # the ceiling around is read 1.5 and 2.5 m from the node: past a shaft's rim, within a tunnel's half width
+  ring_outer_m: 2.5
+  min_rise_m: 0.5              # observed air this far above the ceiling around: more than a junction's 0.3 m vault
+  max_height_m: 8.0
 local_graph:
   half_extent_xy_m: 10.0       # the 20 m box of the paper's experiments
   max_nodes: 600

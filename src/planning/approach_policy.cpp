@@ -8,6 +8,7 @@ void ApproachPolicyConfig::validate() const { check(min_m, GE, 0.0, "approach_mi
 
 bool barrierObserved(const EvaluatedPath& p, std::size_t barrier) {
   if (barrier == p.floor_barrier && p.floor_end.observed()) return true;
+  if (barrier == p.overhead_barrier) return true;  // observed in the volumetric map
   if (p.confidence.penalized && barrier == p.confidence.first_critical) {
     return barrier >= p.terrain_unknown_fraction.size() ||
            p.terrain_unknown_fraction[barrier] < 1.0;

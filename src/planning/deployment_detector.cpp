@@ -169,7 +169,10 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     if (mustApproach(p, critical, zone, config_.approach)) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
-    if (found && gain <= out->utility) continue;
+    // Ranked as the explore utility ranks paths: the nearer of two barriers worth it wins (the
+    // stairs ahead of the robot, not a shaft it passed under on its way there).
+    const double utility = gain - config_.w_length * lengthTo(p, zone);
+    if (found && utility <= out->utility) continue;
     DecisionResult r;
     r.decision = Decision::kDeploy;
     r.path_index = i;
@@ -178,7 +181,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     for (std::size_t k = critical; k < p.node_ids.size() && k < p.is_frontier.size(); ++k) {
       if (p.is_frontier[k]) r.frontiers_beyond.push_back(p.node_ids[k]);
     }
-    r.utility = gain;
+    r.utility = utility;
     std::ostringstream os;
     os << "path " << i;
     if (p.confidence.penalized && critical == p.confidence.first_critical) {
@@ -187,6 +190,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
       if (critical == p.floor_barrier && p.floor_end.observed()) {
         os << ", the floor ends: " << floorEndKindName(p.floor_end.kind);
       }
+      if (critical == p.overhead_barrier) os << ", an opening overhead";
       os << ")";
     } else {
       os << ": its floor ends at node " << p.node_ids[critical] << " ("

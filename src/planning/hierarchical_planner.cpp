@@ -37,6 +37,7 @@ void HierarchicalPlannerConfig::validate() const {
   deployment.validate();
   global_graph.validate();
   floor_rule.validate();
+  overhead.validate();
   checkInRange(beyond_floor_pitch_rad, 0.0, M_PI / 2, "beyond_floor_pitch_rad");
   check(beyond_floor_ahead_m, GE, 0.0, "beyond_floor_ahead_m");
   check(footprint_length_m, GT, 0.0, "footprint_length_m");
@@ -188,6 +189,12 @@ void HierarchicalPlanner::evaluatePath(EvaluatedPath* path, const TerrainMap* te
       node.trav_semantic = t.semantic;
       // A floor that ends at an observed drop or rise is a barrier exactly like stairs: T^g 0.
       if (k == path->floor_barrier && path->floor_end.observed()) node.trav_geometric = 0.0f;
+      // So is the end of a path whose frontier is an opening overhead: the ground robot's
+      // exploration ends under it (its view there is level), the aerial robot's begins.
+      if (k + 1 == n && overhead_only_.count(node.id.value()) > 0) {
+        path->overhead_barrier = k;
+        node.trav_geometric = 0.0f;
+      }
       c = confidence_.nodeConfidence(node.trav_geometric, node.trav_semantic, node.volumetric_gain);
       path->terrain_unknown_fraction.push_back(t.geometric_unknown);
     } else {
@@ -344,11 +351,27 @@ double HierarchicalPlanner::edgeViewGain(const GraphNode& node, const TerrainMap
   return gains_.gain(ahead, node.yaw, volume, config_.beyond_floor_pitch_rad);
 }
 
+double HierarchicalPlanner::overheadViewGain(const GraphNode& node, const VolumetricMap& volume) {
+  const std::optional<OverheadOpening> opening =
+      overheadOpening(node.position, volume, config_.overhead);
+  if (!opening) return -std::numeric_limits<double>::infinity();
+  // The aerial robot's sensor at the opening's mouth (the ceiling's height around), pitched up.
+  const Vec3d mouth(node.position.x(), node.position.y(),
+                    opening->ceiling_m - gains_.config().sensor_height_m);
+  return gains_.gain(mouth, node.yaw, volume, -M_PI / 2);
+}
+
 double HierarchicalPlanner::nodeGain(const GraphNode& node, const TerrainMap* terrain,
-                                     const VolumetricMap& volume) {
+                                     const VolumetricMap& volume, bool* overhead_only) {
+  if (overhead_only != nullptr) *overhead_only = false;
   const double view = gains_.gain(node.position, node.yaw, volume);
   if (config_.mode != PlannerMode::kGround || terrain == nullptr) return view;
-  return std::max(view, edgeViewGain(node, *terrain, volume));
+  const double ground = std::max(view, edgeViewGain(node, *terrain, volume));
+  if (gains_.isFrontier(ground)) return ground;  // the ground robot's own look still pays
+  const double up = overheadViewGain(node, volume);
+  if (!(up > ground)) return ground;
+  if (overhead_only != nullptr) *overhead_only = gains_.isFrontier(up);
+  return up;
 }
 
 PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
@@ -363,11 +386,15 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
 
   const ScopedTimer gain_timer(nullptr);
   std::vector<std::size_t> frontiers;
+  overhead_only_.clear();
   for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
     GraphNode& node = r.local.nodes[i];
+    bool overhead_only = false;
     node.volumetric_gain = static_cast<float>(i == 0 ? gains_.gain(node.position, node.yaw, volume)
-                                                     : nodeGain(node, terrain, volume));
+                                                     : nodeGain(node, terrain, volume,
+                                                                &overhead_only));
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
+    if (node.is_frontier && overhead_only) overhead_only_.insert(node.id.value());
   }
   r.timing.gains_s = secondsSince(gain_timer);
 

@@ -186,6 +186,33 @@ std::optional<double> TsdfVolumetricMap::surfaceHeight(double x, double y, doubl
   return std::nullopt;
 }
 
+std::optional<ColumnRun> TsdfVolumetricMap::columnAbove(const Vec3d& p, double z_top_m,
+                                                        double max_gap_m) const {
+  if (!p.allFinite() || !std::isfinite(z_top_m) || !(max_gap_m >= 0.0)) return std::nullopt;
+  const double vs = layer_.voxelSize();
+  const Vec3i start = layer_.voxelIndex(p);
+  if (queries_->state(layer_.voxel(start)) != VoxelState::kFree) return std::nullopt;
+  const double top = std::min(z_top_m, p.z() + 20.0);
+  const int max_gap = static_cast<int>(std::floor(max_gap_m / vs + 1e-9));
+  ColumnRun run;
+  run.free_top_m = (start.z() + 1) * vs;
+  int gap = 0;
+  for (Vec3i g = start + Vec3i(0, 0, 1); g.z() * vs < top; ++g.z()) {
+    const VoxelState state = queries_->state(layer_.voxel(g));
+    if (state == VoxelState::kOccupied) {
+      run.ceiling_m = g.z() * vs;
+      break;
+    }
+    if (state == VoxelState::kUnknown) {
+      if (++gap > max_gap) break;
+      continue;
+    }
+    gap = 0;
+    run.free_top_m = (g.z() + 1) * vs;
+  }
+  return run;
+}
+
 Vec3i TsdfVolumetricMap::regionOf(const Vec3d& p) const {
   return (p.array() / config_.revision_cell_m).floor().cast<int>();
 }

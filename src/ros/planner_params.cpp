@@ -90,6 +90,17 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("floor_rule/reach_ahead_m", &fr.reach_ahead_m)
       .optional("floor_rule/clearance_m", &fr.clearance_m);
 
+  OverheadOpeningConfig& o = c.overhead;
+  p->optional("overhead/enabled", &o.enabled)
+      .optional("overhead/ring_inner_m", &o.ring_inner_m)
+      .optional("overhead/ring_outer_m", &o.ring_outer_m)
+      .optional("overhead/ring_directions", &o.ring_directions)
+      .optional("overhead/min_ceiling_columns", &o.min_ceiling_columns)
+      .optional("overhead/min_ceiling_fraction", &o.min_ceiling_fraction)
+      .optional("overhead/min_rise_m", &o.min_rise_m)
+      .optional("overhead/max_height_m", &o.max_height_m)
+      .optional("overhead/max_gap_m", &o.max_gap_m);
+
   int max_frontiers = static_cast<int>(c.global_graph.max_frontiers);
   p->optional("global_graph/trajectory_spacing_m", &c.global_graph.trajectory_spacing_m)
       .optional("global_graph/frontier_merge_radius_m", &c.global_graph.frontier_merge_radius_m)

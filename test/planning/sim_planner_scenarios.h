@@ -99,6 +99,47 @@ inline SimScenario dropCavernScenario(double plan_x) {
   return s;
 }
 
+/// A shipped world's name (config/worlds/), or a world file relative to the source tree.
+inline std::string worldPath(const std::string& world) {
+  const bool file = world.size() > 5 && world.compare(world.size() - 5, 5, ".yaml") == 0;
+  return std::string(ME_SOURCE_DIR) + (file ? "/" + world : "/config/worlds/" + world + ".yaml");
+}
+
+/// Scan poses every metre along the polyline `route` (yaw along each leg), up to `stop_before_m`
+/// before its end, which is the plan pose.
+inline SimScenario routeScenario(const std::string& world, const std::vector<Vec2d>& route,
+                                 double stop_before_m) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < route.size(); ++i) total += (route[i] - route[i - 1]).norm();
+  const double end = total - stop_before_m;
+  SimScenario s{world, {}, Vec3d::Zero()};
+  double at = 0.0;  // path length at the leg's start
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const Vec2d d = route[i] - route[i - 1];
+    const double len = d.norm(), yaw = std::atan2(d.y(), d.x());
+    for (double t = std::ceil(at); t <= std::min(at + len, end) + 1e-9; t += 1.0) {
+      const Vec2d p = route[i - 1] + d * ((t - at) / len);
+      s.scan_poses.emplace_back(p.x(), p.y(), yaw);
+    }
+    if (end <= at + len) {
+      const Vec2d p = route[i - 1] + d * ((end - at) / len);
+      s.plan_pose = Vec3d(p.x(), p.y(), yaw);
+      s.scan_poses.emplace_back(p.x(), p.y(), yaw);
+      break;
+    }
+    at += len;
+  }
+  return s;
+}
+
+/// A generated shaft world of a tuning seed (test/data/worlds/gen_shaft_1100.yaml, world_gen
+/// --seed 1100 --family shaft): its route's last two legs to a dead end under a shaft of radius
+/// 1.25 m at (19.35, 1.03), up 4 m to a loft; scanned and planned from 2 m before the end.
+inline SimScenario generatedShaftScenario() {
+  return routeScenario("test/data/worlds/gen_shaft_1100.yaml",
+                       {{7.572, -5.238}, {14.176, -4.469}, {19.353, 1.031}}, 2.0);
+}
+
 /// Both maps of one scenario.
 struct SimMaps {
   World world;
@@ -110,8 +151,7 @@ struct SimMaps {
   PlanarPose robot;  //!< the plan pose: body centre at node height (0.6 m) above the floor
 
   explicit SimMaps(const SimScenario& s)
-      : world(World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/config/worlds/" + s.world +
-                                  ".yaml")) {
+      : world(World::fromYamlFile(worldPath(s.world))) {
     loadParametersYaml(std::string(ME_SOURCE_DIR) + "/config/ground/elevation.yaml", &params);
     elevation = std::make_unique<ElevationMap>(params.map);
     risk = std::make_unique<TerrainRisk>(params.risk);
@@ -209,6 +249,7 @@ inline std::string describePlan(const PlanResult& r) {
     if (std::isfinite(p.floor_end.at_m)) {
       s << " floor " << floorEndKindName(p.floor_end.kind) << " at " << p.floor_end.at_m;
     }
+    if (p.overhead_barrier != EvaluatedPath::kNoNode) s << " overhead";
     s << "]";
   }
   if (r.deployment) {
@@ -369,6 +410,28 @@ inline bool dropCavernDeploys(const PlanResult& r, std::string* why) {
   const double d = (r.deployment->position.head<2>() - Vec2d(20.0, 19.0)).norm();
   if (d > 2.0) {
     *why = "deployment zone " + std::to_string(d) + " m from the ledge";
+    return false;
+  }
+  return true;
+}
+
+/// Under a shaft: the robot is never sent over floor it cannot reach, and it deploys for the
+/// opening overhead, the zone within 2.5 m of the shaft's axis `shaft`.
+inline bool shaftDeploys(const PlanResult& r, const World& world, const Vec2d& shaft,
+                         std::string* why) {
+  if (!followedPathSafe(r, world, why)) return false;
+  if (r.decision.decision != Decision::kDeploy || !r.deployment ||
+      r.decision.path_index >= r.paths.size()) {
+    *why = std::string("no deployment zone (") + decisionName(r.decision.decision) + ")";
+    return false;
+  }
+  if (r.paths[r.decision.path_index].overhead_barrier == EvaluatedPath::kNoNode) {
+    *why = "the deployment is not for the opening overhead";
+    return false;
+  }
+  const double d = (r.deployment->position.head<2>() - shaft).norm();
+  if (d > 2.5) {
+    *why = "deployment zone " + std::to_string(d) + " m from the shaft's axis";
     return false;
   }
   return true;

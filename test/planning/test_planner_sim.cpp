@@ -94,6 +94,23 @@ TEST(PlannerOnSimMaps, DropCavernIsNeverDrivenOverAndDeploysAtTheLedge) {
   EXPECT_GE(deployed, 9) << "seeds with a deployment zone at the ledge";
 }
 
+// An opening overhead (issue 19): a generated world's dead end under a shaft up to a loft. The
+// Husky's level LiDAR never looks up into it; the planner deploys for the view up the shaft.
+TEST(PlannerOnSimMaps, AShaftOverADeadEndDeploysUnderIt) {
+  const SimMaps maps(generatedShaftScenario());
+  int deployed = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    std::string why;
+    const PlanResult r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+    const bool ok = shaftDeploys(r, maps.world, Vec2d(19.353, 1.031), &why);
+    deployed += ok;
+    std::cout << "gen_shaft_1100 seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
+              << describePlan(r) << "\n";
+    EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;
+  }
+  EXPECT_GE(deployed, 9) << "seeds with a deployment zone under the shaft";
+}
+
 TEST(PlannerOnSimMaps, DISABLED_SensitivitySweep) {
   const SimWorlds worlds;
   using Edit = std::function<void(HierarchicalPlannerConfig*, double)>;

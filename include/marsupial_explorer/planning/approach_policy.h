@@ -30,7 +30,7 @@ struct ApproachPolicyConfig {
 };
 
 /// The barrier node's terrain is observed: its T^g is finite there, or the floor ends there at
-/// an observed drop or rise.
+/// an observed drop or rise, or it is an opening overhead (observed in the volumetric map).
 bool barrierObserved(const EvaluatedPath& p, std::size_t barrier);
 
 /// p's barrier node (`barrier`) is unobserved and the robot can get nearer (its zone, the last

@@ -56,6 +56,8 @@ struct DecisionResult {
   //! kDeploy: the deployment in force, held through a cycle without candidate paths; path_index
   //! refers to DeploymentDetector::heldPath(), not to this cycle's paths
   bool held = false;
+  //! kExplore: the path's utility; kDeploy: the frontier gain beyond the barrier less
+  //! w_length × the path length to the zone (the nearer of two barriers worth it wins)
   double utility = 0.0;
   std::string reason;
 };

@@ -34,6 +34,9 @@ struct EvaluatedPath {
   //! rise) makes it a critical node (T^g 0, as stairs); an unobserved one is a barrier only where
   //! the robot cannot get nearer to look (approach_policy.h)
   std::size_t floor_barrier = kNoNode;
+  //! the path's last node when its frontier is an opening overhead only the aerial robot can
+  //! explore (a shaft; overhead_opening.h), or kNoNode: a critical node (T^g 0, as stairs)
+  std::size_t overhead_barrier = kNoNode;
   static constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
   double length_m = 0.0;
   PathConfidence confidence;  //!< Π_C (eq. 8)

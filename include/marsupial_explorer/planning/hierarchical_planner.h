@@ -10,6 +10,7 @@
 #include "marsupial_explorer/planning/gain_evaluator.h"
 #include "marsupial_explorer/planning/global_graph.h"
 #include "marsupial_explorer/planning/local_graph.h"
+#include "marsupial_explorer/planning/overhead_opening.h"
 #include "marsupial_explorer/planning/path_clustering.h"
 
 #include <optional>
@@ -38,6 +39,11 @@ struct HierarchicalPlannerConfig {
   //! the edge does not look (docs/graph_planner_node.md, "The observed-floor rule")
   double beyond_floor_ahead_m = 1.0;       //!< [m], >= 0
   double beyond_floor_pitch_rad = 0.7854;  //!< [rad], in [0, pi/2]
+  //! ground: a node under an opening in the ceiling (overhead_opening.h, a shaft) also gets the
+  //! view of the aerial robot at the opening's mouth looking straight up as its Φ when that is
+  //! higher; a path that ends at a node whose only frontier is that view ends at a barrier (its
+  //! last node T^g 0, as stairs): only the aerial robot can explore up there
+  OverheadOpeningConfig overhead;
   double footprint_length_m = 0.99;        //!< l of the bounding box B_G (Husky) [m]
   double footprint_width_m = 0.67;         //!< w of B_G [m]
   double shortcut_radius_m = 3.0;  //!< G_PW: refined edges between path nodes this close [m]
@@ -142,14 +148,22 @@ class HierarchicalPlanner {
   /// where the node is at no edge.
   double edgeViewGain(const GraphNode& node, const TerrainMap& terrain,
                       const VolumetricMap& volume);
+  /// Φ of the view up into an opening above `node` (overhead_opening.h), or -infinity where
+  /// there is none.
+  double overheadViewGain(const GraphNode& node, const VolumetricMap& volume);
   /// Φ of a node, local or kept: its view, or for a ground node at a floor's edge the view past
-  /// it if larger. One function, so a kept frontier is re-evaluated as it was found.
-  double nodeGain(const GraphNode& node, const TerrainMap* terrain, const VolumetricMap& volume);
+  /// it, or under an opening the view up into it, if larger. One function, so a kept frontier is
+  /// re-evaluated as it was found. `overhead_only` (optional): set when the node is a frontier by
+  /// the view up alone.
+  double nodeGain(const GraphNode& node, const TerrainMap* terrain, const VolumetricMap& volume,
+                  bool* overhead_only = nullptr);
   FootprintTrav footprintTrav(const PlanarPose& pose, const TerrainMap& terrain,
                               const VolumetricMap& volume);
 
   HierarchicalPlannerConfig config_;
   std::unordered_map<PoseKey, FootprintTrav, PoseKeyHash> footprint_memo_;
+  //! this cycle's local nodes that are frontiers by the view up into an opening alone (ids)
+  std::unordered_set<std::uint64_t> overhead_only_;
   LocalGraphBuilder local_builder_;
   GainEvaluator gains_;
   ConfidenceEvaluator confidence_;

@@ -52,6 +52,14 @@ class TerrainMap {
   }
 };
 
+/// The observed air of a map column above a point (VolumetricMap::columnAbove).
+struct ColumnRun {
+  double free_top_m = 0.0;  //!< top of the observed free run that starts at the query point [m]
+  //! bottom of the observed occupied surface that ends the run (a ceiling seen from below), or
+  //! nullopt: the run ends in unobserved space or at the query's top
+  std::optional<double> ceiling_m;
+};
+
 class VolumetricMap {
  public:
   virtual ~VolumetricMap() = default;
@@ -74,6 +82,13 @@ class VolumetricMap {
   /// (x, y) that has observed free space above it; the ground planner's fall-back where the
   /// terrain map has no cell. nullopt where the map cannot tell (the default).
   virtual std::optional<double> surfaceHeight(double /*x*/, double /*y*/, double /*z_hint*/) const {
+    return std::nullopt;
+  }
+  /// The observed free run of the column at (p.x, p.y) from p.z up to at most z_top_m, with
+  /// unobserved gaps of at most max_gap_m inside it; nullopt where p itself is not observed free or
+  /// the map cannot tell (the default).
+  virtual std::optional<ColumnRun> columnAbove(const Vec3d& /*p*/, double /*z_top_m*/,
+                                               double /*max_gap_m*/) const {
     return std::nullopt;
   }
 };

@@ -63,6 +63,9 @@ class TsdfVolumetricMap : public VolumetricMap {
   /// Walks the column down from z_hint for at most surface_search_m; the top face of the first
   /// occupied voxel below a free one.
   std::optional<double> surfaceHeight(double x, double y, double z_hint) const override;
+  /// Walks the column up voxel by voxel from p (at most 20 m).
+  std::optional<ColumnRun> columnAbove(const Vec3d& p, double z_top_m,
+                                       double max_gap_m) const override;
 
   /// Records that these blocks changed (e.g. a VoxelBlockArray update was applied): advances
   /// their regions' revisions, and drops the memoised answers that depend on a block whose voxel
