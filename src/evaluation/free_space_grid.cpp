@@ -81,10 +81,12 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
   // 2. Breadth-first distance from the reachable floors through free space a flyer fits.
   constexpr int kUnset = std::numeric_limits<int>::max();
   std::vector<int> steps(runs.size(), kUnset);
+  std::vector<std::uint32_t> root(runs.size(), 0);  // the reachable floor the way started from
   std::deque<std::size_t> queue;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     if (seed[r]) {
       steps[r] = 0;
+      root[r] = static_cast<std::uint32_t>(r);
       queue.push_back(r);
     }
   }
@@ -94,6 +96,7 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
     forNeighbours(r, column_of[r], [&](std::size_t nr, std::size_t) {
       if (steps[nr] != kUnset) return;
       steps[nr] = steps[r] + 1;
+      root[nr] = root[r];
       queue.push_back(nr);
     });
   }
@@ -162,6 +165,20 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
     }
   }
   region_voxels_ = std::move(kept);
+  // 6. Where the shortest ways into the kept regions start.
+  std::vector<std::uint8_t> is_root(runs.size(), 0);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (run_region[r] >= 0 && renumber[run_region[r]] >= 0 && steps[r] != kUnset) {
+      is_root[root[r]] = 1;
+    }
+  }
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!is_root[r]) continue;
+    const std::size_t c = column_of[r];
+    beyond_roots_W_.emplace_back(origin_.x() + (static_cast<double>(c % dims_.x()) + 0.5) * s,
+                                 origin_.y() + (static_cast<double>(c / dims_.x()) + 0.5) * s,
+                                 runs[r].z0);
+  }
 }
 
 std::vector<Vec3d> FreeSpaceGrid::barrierPoints(const std::vector<Vec3d>& boundary_W) const {
@@ -179,6 +196,9 @@ std::vector<Vec3d> FreeSpaceGrid::barrierPoints(const std::vector<Vec3d>& bounda
           near = isBeyondBarrier(v) && (center(v) - b).norm() <= radius;
         }
       }
+    }
+    for (std::size_t k = 0; k < beyond_roots_W_.size() && !near; ++k) {
+      near = (beyond_roots_W_[k] - b).norm() <= radius;
     }
     if (near) out.push_back(b);
   }

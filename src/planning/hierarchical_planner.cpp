@@ -390,9 +390,9 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
     GraphNode& node = r.local.nodes[i];
     bool overhead_only = false;
-    node.volumetric_gain = static_cast<float>(i == 0 ? gains_.gain(node.position, node.yaw, volume)
-                                                     : nodeGain(node, terrain, volume,
-                                                                &overhead_only));
+    node.volumetric_gain =
+        static_cast<float>(i == 0 ? gains_.gain(node.position, node.yaw, volume)
+                                  : nodeGain(node, terrain, volume, &overhead_only));
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
     if (node.is_frontier && overhead_only) overhead_only_.insert(node.id.value());
   }

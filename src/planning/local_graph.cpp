@@ -19,6 +19,7 @@ void LocalGraphConfig::validate() const {
   check(attempts_per_node, GE, 1, "attempts_per_node");
   check(min_node_spacing_m, GT, 0.0, "min_node_spacing_m");
   check(neighbour_radius_m, GT, min_node_spacing_m, "neighbour_radius_m");
+  check(root_neighbour_radius_m, GE, neighbour_radius_m, "root_neighbour_radius_m");
   if (sample_lattice_m != 0.0) check(sample_lattice_m, GT, min_node_spacing_m, "sample_lattice_m");
   check(max_neighbours, GE, 1, "max_neighbours");
   check(collision_radius_m, GT, 0.0, "collision_radius_m");
@@ -183,11 +184,11 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   const std::size_t max_results = static_cast<std::size_t>(config_.max_neighbours) + 1;
   std::unordered_set<std::uint64_t> tried;  // undirected pairs already checked
   for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double radius = i == 0 ? config_.root_neighbour_radius_m : config_.neighbour_radius_m;
     const std::vector<std::size_t> near =
         config_.brute_force_neighbours
-            ? bruteForceRadiusSearch(positions, positions[i], config_.neighbour_radius_m,
-                                     max_results)
-            : index.radiusSearch(positions[i], config_.neighbour_radius_m, max_results);
+            ? bruteForceRadiusSearch(positions, positions[i], radius, max_results)
+            : index.radiusSearch(positions[i], radius, max_results);
     for (std::size_t j : near) {
       if (j == i) continue;
       const std::uint64_t pair =

@@ -26,6 +26,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("local_graph/attempts_per_node", &l.attempts_per_node)
       .optional("local_graph/min_node_spacing_m", &l.min_node_spacing_m)
       .optional("local_graph/neighbour_radius_m", &l.neighbour_radius_m)
+      .optional("local_graph/root_neighbour_radius_m", &l.root_neighbour_radius_m)
       .optional("local_graph/max_neighbours", &l.max_neighbours)
       .optional("local_graph/collision_radius_m", &l.collision_radius_m)
       .optional("local_graph/node_height_m", &l.node_height_m)

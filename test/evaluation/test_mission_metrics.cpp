@@ -41,6 +41,26 @@ TEST(MissionMetrics, ZoneAtTheStairsFootIsAtTheBarrier) {
   EXPECT_GT(on_gallery, 2.0);
 }
 
+// A dead end under a shaft (world_gen --seed 1100 --family shaft, a tuning seed): the region beyond
+// (the upper shaft and the loft) lies metres above the boundary on the floor under the shaft, so
+// the boundary counts through the shortest way into it, as world_gen's analysis counts it.
+TEST(MissionMetrics, AShaftsBoundaryOnTheFloorIsItsBarrier) {
+  const World world =
+      World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/test/data/worlds/gen_shaft_1100.yaml");
+  const ReachabilityMap reach =
+      Reachability(RobotModel::husky().reachabilityConfig()).compute(world, world.info().start_W);
+  const FreeSpaceGrid grid(world, reach, FreeSpaceGrid::Config());
+  EXPECT_GT(grid.beyondVolumeM3(), 50.0);
+  const MissionMetrics m(reach, grid, MissionMetrics::Config());
+  ASSERT_FALSE(m.barrier().empty());
+  Vec3d nearest;
+  // The shaft's axis is at (19.35, 1.03); the planner's zone in test_planner_sim is near (18.5,
+  // 0.3).
+  EXPECT_LT(m.distanceToBarrier(Vec3d(18.5, 0.3, 0.0), &nearest), 2.0) << nearest.transpose();
+  EXPECT_LT((nearest.head<2>() - Vec2d(19.353, 1.031)).norm(), 3.0) << nearest.transpose();
+  EXPECT_GT(m.distanceToBarrier(Vec3d(2.0, -1.4, 0.0)), 10.0);  // the start area
+}
+
 TEST(MissionMetrics, NoBoundaryGivesNoDistance) {
   const World world = test::hallWithPillar();
   const ReachabilityMap reach =

@@ -150,8 +150,7 @@ struct SimMaps {
   TraversabilityGrid grid;
   PlanarPose robot;  //!< the plan pose: body centre at node height (0.6 m) above the floor
 
-  explicit SimMaps(const SimScenario& s)
-      : world(World::fromYamlFile(worldPath(s.world))) {
+  explicit SimMaps(const SimScenario& s) : world(World::fromYamlFile(worldPath(s.world))) {
     loadParametersYaml(std::string(ME_SOURCE_DIR) + "/config/ground/elevation.yaml", &params);
     elevation = std::make_unique<ElevationMap>(params.map);
     risk = std::make_unique<TerrainRisk>(params.risk);

@@ -136,7 +136,8 @@ std::string describe(const PlanResult& r) {
   std::ostringstream os;
   for (const auto& p : r.paths) {
     os << "\n  to (" << p.positions.back().transpose() << ") phi " << p.node_gain.back() << " Pi_C "
-       << p.confidence.confidence << (p.overhead_barrier != EvaluatedPath::kNoNode ? " overhead" : "");
+       << p.confidence.confidence
+       << (p.overhead_barrier != EvaluatedPath::kNoNode ? " overhead" : "");
   }
   return os.str();
 }

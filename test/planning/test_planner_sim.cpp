@@ -8,6 +8,9 @@
 //   test_planner_sim --gtest_also_run_disabled_tests --gtest_filter='*Sweep*'
 #include "sim_planner_scenarios.h"
 
+#include "marsupial_explorer/common/config_check.h"
+#include "marsupial_explorer/tsdf/unknown_clearing.h"
+
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -109,6 +112,31 @@ TEST(PlannerOnSimMaps, AShaftOverADeadEndDeploysUnderIt) {
     EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;
   }
   EXPECT_GE(deployed, 9) << "seeds with a deployment zone under the shaft";
+}
+
+// A start whose nearest observed floor lies beyond the edges of other nodes: gen_shaft_1100's
+// start, 1.5 m from the tunnel's closed end, scanned once (the unknown clearing of ground.launch
+// applied). The LiDAR sees no floor within about 1.7 m; with the root's edges as short as the
+// others' (1.6 m) the root had none, and the robot never moved in the closed loop.
+TEST(PlannerOnSimMaps, TheRootReachesPastTheLidarsBlindRingAtTheStart) {
+  const double yaw = 325.33 * M_PI / 180.0;
+  SimMaps maps(SimScenario{
+      "test/data/worlds/gen_shaft_1100.yaml", {{1.234, -0.853, yaw}}, Vec3d(1.234, -0.853, yaw)});
+  UnknownClearingConfig clearing;  // launch/ground.launch: 1.5 m, 0.1-1.0 m above base_link
+  clearing.radius_m = 1.5;
+  clearUnknownAroundBase(&maps.layer, Vec3d(1.234, -0.853, 0.0), clearing, 1e-4f, 0.3f);
+  int exploring = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    std::string why;
+    const PlanResult r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+    std::cout << "gen_shaft_1100 start seed " << seed << ": " << describePlan(r) << "\n";
+    exploring += r.decision.decision == Decision::kExplore;
+    EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;
+  }
+  EXPECT_GE(exploring, 9) << "seeds whose graph leads the robot away from its start";
+  HierarchicalPlannerConfig c = shippedPlannerConfig(1);
+  c.local_graph.root_neighbour_radius_m = c.local_graph.neighbour_radius_m - 0.1;
+  EXPECT_THROW(HierarchicalPlanner{c}, ConfigError);
 }
 
 TEST(PlannerOnSimMaps, DISABLED_SensitivitySweep) {

@@ -48,7 +48,9 @@ class FreeSpaceGrid {
   int region(std::int64_t i) const { return i >= 0 ? region_[i] : -1; }
 
   /// The points of `boundary_W` (Reachability's deployment boundary) that lead to a region beyond
-  /// the barrier: a beyond voxel lies within deployment_depth_m + 2 voxels of them.
+  /// the barrier: a beyond voxel lies within deployment_depth_m + 2 voxels of them, or the
+  /// shortest way from the reachable floors to a region beyond starts that near them (a shaft's
+  /// boundary on the floor, metres below the loft it leads to; world_truth.cpp's rule).
   std::vector<Vec3d> barrierPoints(const std::vector<Vec3d>& boundary_W) const;
 
   std::size_t freeCount() const { return free_count_; }
@@ -67,6 +69,9 @@ class FreeSpaceGrid {
   std::vector<std::uint8_t> flags_;
   std::vector<std::int32_t> region_;
   std::vector<std::size_t> region_voxels_;
+  //! the reachable floors (column centre, floor height) where the shortest ways to the kept
+  //! regions beyond start
+  std::vector<Vec3d> beyond_roots_W_;
   std::size_t free_count_ = 0, beyond_count_ = 0;
 };
 

@@ -44,10 +44,10 @@ struct HierarchicalPlannerConfig {
   //! higher; a path that ends at a node whose only frontier is that view ends at a barrier (its
   //! last node T^g 0, as stairs): only the aerial robot can explore up there
   OverheadOpeningConfig overhead;
-  double footprint_length_m = 0.99;        //!< l of the bounding box B_G (Husky) [m]
-  double footprint_width_m = 0.67;         //!< w of B_G [m]
-  double shortcut_radius_m = 3.0;  //!< G_PW: refined edges between path nodes this close [m]
-  int max_frontier_paths = 200;    //!< at most this many (highest-gain) frontiers get paths
+  double footprint_length_m = 0.99;  //!< l of the bounding box B_G (Husky) [m]
+  double footprint_width_m = 0.67;   //!< w of B_G [m]
+  double shortcut_radius_m = 3.0;    //!< G_PW: refined edges between path nodes this close [m]
+  int max_frontier_paths = 200;      //!< at most this many (highest-gain) frontiers get paths
   //! candidate paths get intermediate nodes so consecutive footprints are at most this far apart
   //! [m] (default: half the footprint length, so the footprints overlap)
   double eval_spacing_m = 0.5;

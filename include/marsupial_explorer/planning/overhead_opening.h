@@ -35,10 +35,10 @@ struct OverheadOpeningConfig {
 
 /// An opening above a node: the ceiling around it and the observed air above it.
 struct OverheadOpening {
-  double ceiling_m = 0.0;    //!< median height of the observed ceiling around [m]
-  double air_top_m = 0.0;    //!< top of the observed air in the node's column [m]
-  int ceiling_columns = 0;   //!< ring columns with an observed ceiling
-  int air_columns = 0;       //!< ring columns standing in observed air at the node's height
+  double ceiling_m = 0.0;   //!< median height of the observed ceiling around [m]
+  double air_top_m = 0.0;   //!< top of the observed air in the node's column [m]
+  int ceiling_columns = 0;  //!< ring columns with an observed ceiling
+  int air_columns = 0;      //!< ring columns standing in observed air at the node's height
 };
 
 /// The opening above `node` (a point in observed air, e.g. a ground node's body centre), or
