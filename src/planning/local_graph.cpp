@@ -183,13 +183,14 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   const PointIndex index(positions);
   const std::size_t max_results = static_cast<std::size_t>(config_.max_neighbours) + 1;
   std::unordered_set<std::uint64_t> tried;  // undirected pairs already checked
+  const auto search = [&](const Vec3d& q, double radius) {
+    return config_.brute_force_neighbours
+               ? bruteForceRadiusSearch(positions, q, radius, max_results)
+               : index.radiusSearch(q, radius, max_results);
+  };
+  std::size_t root_edges = 0;
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    const double radius = i == 0 ? config_.root_neighbour_radius_m : config_.neighbour_radius_m;
-    const std::vector<std::size_t> near =
-        config_.brute_force_neighbours
-            ? bruteForceRadiusSearch(positions, positions[i], radius, max_results)
-            : index.radiusSearch(positions[i], radius, max_results);
-    for (std::size_t j : near) {
+    for (std::size_t j : search(positions[i], config_.neighbour_radius_m)) {
       if (j == i) continue;
       const std::uint64_t pair =
           (static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j);
@@ -197,7 +198,19 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
       const bool allowed = i == 0   ? rootEdgeAllowed(positions[0], positions[j], terrain, volume)
                            : j == 0 ? rootEdgeAllowed(positions[0], positions[i], terrain, volume)
                                     : edgeAllowed(positions[i], positions[j], terrain, volume);
-      if (allowed) g.addEdge(i, j, edgeWeight(positions[i], positions[j], terrain));
+      if (!allowed) continue;
+      g.addEdge(i, j, edgeWeight(positions[i], positions[j], terrain));
+      root_edges += i == 0 || j == 0;
+    }
+  }
+  // A root that nothing within the usual radius connects to (before the robot has moved, no node
+  // stands on the floor its LiDAR has not seen around it) reaches further.
+  if (root_edges == 0 && config_.root_neighbour_radius_m > config_.neighbour_radius_m) {
+    for (std::size_t j : search(positions[0], config_.root_neighbour_radius_m)) {
+      if (j == 0 || (positions[j] - positions[0]).norm() <= config_.neighbour_radius_m) continue;
+      if (rootEdgeAllowed(positions[0], positions[j], terrain, volume)) {
+        g.addEdge(0, j, edgeWeight(positions[0], positions[j], terrain));
+      }
     }
   }
   return g;

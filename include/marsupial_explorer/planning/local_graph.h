@@ -21,10 +21,11 @@ struct LocalGraphConfig {
   int attempts_per_node = 6;        //!< sampling attempts = this · max_nodes
   double min_node_spacing_m = 0.4;  //!< closer samples are rejected [m]
   double neighbour_radius_m = 1.6;  //!< kd-tree radius for edges [m]
-  //! the root's edges reach this far [m], >= neighbour_radius_m: past the ring around a ground
-  //! robot that its LiDAR never sees (the OS1's 45° on a Husky: about 1.7 m), where no node can
-  //! stand on observed floor before the robot has moved (world_gen seed 1100: the nearest nodes
-  //! 1.7 m out, the root without an edge, the robot never moved)
+  //! a root that no node within neighbour_radius_m connects to reaches this far [m],
+  //! >= neighbour_radius_m: past the ring around a ground robot that its LiDAR never sees (the
+  //! OS1's 45° on a Husky: about 1.7 m), where no node can stand on observed floor before the
+  //! robot has moved (world_gen seed 1100: the nearest nodes 1.7 m out, the root without an
+  //! edge, the robot never moved). Only then: longer root edges cut nearer to walls
   double root_neighbour_radius_m = 2.5;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
