@@ -128,7 +128,9 @@ TEST(PlannerOnSimMaps, TheRootReachesPastTheLidarsBlindRingAtTheStart) {
   int exploring = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     std::string why;
-    const PlanResult r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+    HierarchicalPlannerConfig c = shippedPlannerConfig(seed);
+    c.local_graph.root_neighbour_radius_m = 2.5;  // off in the shipped config (Known limits)
+    const PlanResult r = planOnSimMaps(maps, c);
     std::cout << "gen_shaft_1100 start seed " << seed << ": " << describePlan(r) << "\n";
     exploring += r.decision.decision == Decision::kExplore;
     EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;

@@ -21,12 +21,14 @@ struct LocalGraphConfig {
   int attempts_per_node = 6;        //!< sampling attempts = this · max_nodes
   double min_node_spacing_m = 0.4;  //!< closer samples are rejected [m]
   double neighbour_radius_m = 1.6;  //!< kd-tree radius for edges [m]
-  //! a root that no node within neighbour_radius_m connects to reaches this far [m],
-  //! >= neighbour_radius_m: past the ring around a ground robot that its LiDAR never sees (the
-  //! OS1's 45° on a Husky: about 1.7 m), where no node can stand on observed floor before the
-  //! robot has moved (world_gen seed 1100: the nearest nodes 1.7 m out, the root without an
-  //! edge, the robot never moved). Only then: longer root edges cut nearer to walls
-  double root_neighbour_radius_m = 2.5;
+  //! ground: a root on floor the terrain map has not observed that no node within
+  //! neighbour_radius_m connects to reaches this far [m], >= neighbour_radius_m: past the ring
+  //! around the robot that its LiDAR never sees before it has moved (the OS1's 45° on a Husky:
+  //! about 1.7 m; world_gen seed 1100: the nearest nodes 1.7 m out, the root without an edge,
+  //! the robot never moved). Only then: longer root edges cut nearer to walls. Off by default
+  //! (= neighbour_radius_m): with 2.5 m the gen_open_1000 mission was stopped by a wall beside
+  //! the Husky in 4 of 5 runs, against 0 of 3 without (docs/planner_tuning.md, "Known limits")
+  double root_neighbour_radius_m = 1.6;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
   double node_height_m = 0.6;       //!< ground: node (body centre) height above the terrain [m]
