@@ -32,7 +32,7 @@ overhead:                      # openings overhead (a shaft): the drone's view u
 local_graph:
   half_extent_xy_m: 10.0       # the 20 m box of the paper's experiments
   max_nodes: 600
-  root_neighbour_radius_m: 1.6 # = neighbour_radius_m: off (2.5 reaches past the OS1's ~1.7 m blind ring at a start; see planner_tuning.md)
+  root_neighbour_radius_m: 2.5 # a root on unobserved floor that nothing within 1.6 m joins reaches past the OS1's ~1.7 m blind ring at a start (planner_tuning.md)
   node_height_m: 0.6           # body centre above the terrain (Husky 0.39 m tall + clearance)
   collision_radius_m: 0.45     # the Husky half-width 0.335 + margin (mission_sim keeps a 0.385 m disc clear)
   floor_radius_m: 0.55         # footprint swept at the floor: mission_sim's 0.385 m disc + the diagonal cell (0.14 m) it keeps from a wall or step

@@ -63,22 +63,11 @@ std::string TraversalCheck::explain(double x, double y, double z_ref, double* dr
   const int cx = static_cast<int>(std::floor((x - g.origin_m.x()) / g.resolution_m));
   const int cy = static_cast<int>(std::floor((y - g.origin_m.y()) / g.resolution_m));
   // The cells of the footprint disc, nearest first (the first broken limit is the one hit first).
-  const int rc = static_cast<int>(std::ceil(c.footprint_radius_m / g.resolution_m));
-  std::vector<std::pair<double, Vec2d>> cells;
-  for (int j = -rc; j <= rc; ++j) {
-    for (int i = -rc; i <= rc; ++i) {
-      if (std::hypot(i, j) * g.resolution_m > c.footprint_radius_m) continue;
-      const Vec2d p = g.cellCenter(cx + i, cy + j);
-      cells.emplace_back((p - Vec2d(x, y)).norm(), p);
-    }
-  }
-  std::sort(cells.begin(), cells.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  const std::vector<FootprintCell> disc = footprintDisc(c.footprint_radius_m, g.resolution_m);
   const double disc_tol = c.max_step_m + c.footprint_radius_m * std::tan(c.max_slope_rad);
   const double cos_max_slope = std::cos(c.max_slope_rad);
-  static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static const int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  for (const auto& [dist, p] : cells) {
+  for (const FootprintCell& cell : disc) {
+    const Vec2d p = g.cellCenter(cx + cell.offset.x(), cy + cell.offset.y());
     const std::vector<GroundLevel> levels = world_->groundLevels(p.x(), p.y());
     const GroundLevel* f = nearest(levels, z_ref, disc_tol);
     if (!f) {
@@ -102,8 +91,11 @@ std::string TraversalCheck::explain(double x, double y, double z_ref, double* dr
       return std::string("untraversable terrain (") + materialName(f->material) + ")" +
              fmt(" at (%.2f, %.2f)", p.x(), p.y());
     }
+    // Steps between cells under the footprint (Reachability's rule; one outside does not count).
     for (int d = 0; d < 8; ++d) {
-      const double nx = p.x() + kDx[d] * g.resolution_m, ny = p.y() + kDy[d] * g.resolution_m;
+      if (!(cell.inner_directions & (1u << d))) continue;
+      const double nx = p.x() + kNeighbourDx[d] * g.resolution_m;
+      const double ny = p.y() + kNeighbourDy[d] * g.resolution_m;
       const std::vector<GroundLevel> nl = world_->groundLevels(nx, ny);
       std::vector<GroundLevel> usable;
       for (const GroundLevel& l : nl) {

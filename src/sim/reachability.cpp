@@ -10,13 +10,13 @@ namespace me {
 namespace {
 
 constexpr int kL = ReachabilityMap::kMaxLevels;
-constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+constexpr const int* kDx = kNeighbourDx;
+constexpr const int* kDy = kNeighbourDy;
 
 struct Floors {
   std::vector<float> z, top;
   std::vector<std::uint8_t> local_ok;  // the robot may touch this floor
-  std::vector<std::uint8_t> hazard;    // a neighbour is a step or a wall
+  std::vector<std::uint8_t> hazard;    // bit d: neighbour d (kDx, kDy) is a step or a wall
 };
 
 }  // namespace
@@ -47,6 +47,30 @@ int ReachabilityMap::nearestLevel(int ix, int iy, double z, double tolerance) co
     }
   }
   return best;
+}
+
+std::vector<FootprintCell> footprintDisc(double radius_m, double resolution_m) {
+  std::vector<FootprintCell> disc;
+  const auto inside = [&](int i, int j) { return std::hypot(i, j) * resolution_m <= radius_m; };
+  const int rc = static_cast<int>(std::ceil(radius_m / resolution_m));
+  for (int j = -rc; j <= rc; ++j) {
+    for (int i = -rc; i <= rc; ++i) {
+      if (!inside(i, j)) continue;
+      FootprintCell cell;
+      cell.offset = Vec2i(i, j);
+      cell.distance_m = std::hypot(i, j) * resolution_m;
+      for (int d = 0; d < 8; ++d) {
+        if (inside(i + kNeighbourDx[d], j + kNeighbourDy[d])) {
+          cell.inner_directions |= static_cast<std::uint8_t>(1u << d);
+        }
+      }
+      disc.push_back(cell);
+    }
+  }
+  std::stable_sort(disc.begin(), disc.end(), [](const FootprintCell& a, const FootprintCell& b) {
+    return a.distance_m < b.distance_m;
+  });
+  return disc;
 }
 
 ReachabilityMap::State ReachabilityMap::stateAt(const Vec3d& p, double tolerance) const {
@@ -94,28 +118,24 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
       }
     }
   }
-  // 2. Hazards: a neighbour without a floor within max_step (a wall, a step, a drop).
+  // 2. Hazards: the directions in which the neighbour has no floor within max_step (a wall, a
+  // step, a drop).
   for (int iy = 0; iy < m.grid.size_y; ++iy) {
     for (int ix = 0; ix < m.grid.size_x; ++ix) {
       for (int l = 0; l < kL; ++l) {
         const std::size_t k = m.index(ix, iy, l);
         if (std::isnan(m.level_z[k])) break;
-        for (int d = 0; d < 8 && !f.hazard[k]; ++d) {
+        for (int d = 0; d < 8; ++d) {
           if (m.nearestLevel(ix + kDx[d], iy + kDy[d], m.level_z[k], c.max_step_m) < 0) {
-            f.hazard[k] = 1;
+            f.hazard[k] |= static_cast<std::uint8_t>(1u << d);
           }
         }
       }
     }
   }
-  // 3. Standable: every cell under the footprint disc is a safe floor.
-  std::vector<Vec2i> disc;
-  const int rc = static_cast<int>(std::ceil(c.footprint_radius_m / c.resolution_m));
-  for (int j = -rc; j <= rc; ++j) {
-    for (int i = -rc; i <= rc; ++i) {
-      if (std::hypot(i, j) * c.resolution_m <= c.footprint_radius_m) disc.emplace_back(i, j);
-    }
-  }
+  // 3. Standable: every cell under the footprint disc is a safe floor, and no step or wall lies
+  // between two cells under it (a step or a wall just outside the footprint does not touch it).
+  const std::vector<FootprintCell> disc = footprintDisc(c.footprint_radius_m, c.resolution_m);
   const double disc_tol = c.max_step_m + c.footprint_radius_m * std::tan(c.max_slope_rad);
   for (int iy = 0; iy < m.grid.size_y; ++iy) {
     for (int ix = 0; ix < m.grid.size_x; ++ix) {
@@ -123,10 +143,11 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
         const std::size_t k = m.index(ix, iy, l);
         if (std::isnan(m.level_z[k])) break;
         bool ok = true;
-        for (const Vec2i& o : disc) {
-          const int nl = m.nearestLevel(ix + o.x(), iy + o.y(), m.level_z[k], disc_tol);
-          const std::size_t nk = nl < 0 ? 0 : m.index(ix + o.x(), iy + o.y(), nl);
-          if (nl < 0 || !f.local_ok[nk] || f.hazard[nk]) {
+        for (const FootprintCell& o : disc) {
+          const int jx = ix + o.offset.x(), jy = iy + o.offset.y();
+          const int nl = m.nearestLevel(jx, jy, m.level_z[k], disc_tol);
+          const std::size_t nk = nl < 0 ? 0 : m.index(jx, jy, nl);
+          if (nl < 0 || !f.local_ok[nk] || (f.hazard[nk] & o.inner_directions)) {
             ok = false;
             break;
           }

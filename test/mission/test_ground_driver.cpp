@@ -151,14 +151,14 @@ TEST(GroundDriver, DrivesAClearCorridorWithinItsLimits) {
   EXPECT_NEAR(d.pose().linear().col(2).z(), 1.0, 1e-9);
 }
 
-// A 90 degree bend in a tunnel 1.15 m wide, driven along the centre line: the gate's footprint
-// (the 0.385 m disc and the hazard ring next to the walls) has a few centimetres to spare. A
+// A 90 degree bend in a tunnel 0.95 m wide, driven along the centre line: the gate's footprint
+// (the 0.385 m disc on the 0.1 m grid) has a few centimetres to spare. A
 // 0.8 m carrot that cuts the bend reaches the inner wall and stops; one that comes nearer at the
 // bend (and slows for it) stays within max_path_deviation_m of the path and gets round.
 TEST(GroundDriver, DrivesATightBendAsPlanned) {
   const World w = World::fromYamlString(
       "name: bend\nstart: {position: [1, 0, 0]}\n"
-      "tunnels: [{name: t, points: [[0, 0, 0], [6, 0, 0], [6, 6, 0]], width_m: 1.15, "
+      "tunnels: [{name: t, points: [[0, 0, 0], [6, 0, 0], [6, 6, 0]], width_m: 0.95, "
       "height_m: 2.5}]\n");
   const TraversalCheck check(w, RobotModel::husky(), w.info().start_W);
   auto drive = [&](double max_deviation, double* worst) {

@@ -129,5 +129,28 @@ TEST(Reachability, UndrivableStartIsReported) {
   EXPECT_EQ(m.count(ReachabilityMap::State::kReachable), 0u);
 }
 
+// The footprint disc (0.385 m: the Husky's half width + 5 cm) must stand on continuous floor; a
+// wall or a step just outside it does not touch the robot. On the grid's row y = 0.05 a wall's face
+// at y = 0.44 and a 0.2 m step's face at y = -0.34 lie 0.39 m from the disc's centre: the 0.78 m
+// passage between them is drivable (it was not while a step from a cell under the disc to a cell
+// outside it counted: that ring kept walls and steps 0.1 m further away).
+TEST(Reachability, AWallOrAStepBesideTheFootprintDoesNotBlockIt) {
+  const World w = World::fromYamlString(R"(
+name: passage
+start: {position: [-4, 0.05, 0]}
+chambers: [{min: [-5, -3, 0], max: [5, 3, 3]}]
+rubble:
+  - {shape: box, center: [2, 1.72, 1.5], size: [4, 2.56, 3], material: concrete}
+  - {shape: box, center: [2, -1.67, 0.1], size: [4, 2.66, 0.2], material: concrete}
+)");
+  const Reachability r(RobotModel::husky().reachabilityConfig());
+  const ReachabilityMap m = r.compute(w, w.info().start_W);
+  ASSERT_TRUE(m.start_valid);
+  EXPECT_TRUE(m.isReachable(Vec3d(2.05, 0.05, 0.0)));    // 0.39 m from the wall and the step
+  EXPECT_TRUE(m.isReachable(Vec3d(4.55, 0.05, 0.0)));    // through the passage
+  EXPECT_FALSE(m.isReachable(Vec3d(2.05, 0.15, 0.0)));   // the disc would touch the wall
+  EXPECT_FALSE(m.isReachable(Vec3d(2.05, -0.05, 0.0)));  // and straddle the step
+  EXPECT_FALSE(m.isReachable(Vec3d(2.05, -1.5, 0.2)));   // the step's top: reached only over it
+}
 }  // namespace
 }  // namespace me

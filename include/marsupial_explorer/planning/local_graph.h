@@ -26,8 +26,9 @@ struct LocalGraphConfig {
   //! around the robot that its LiDAR never sees before it has moved (the OS1's 45° on a Husky:
   //! about 1.7 m; world_gen seed 1100: the nearest nodes 1.7 m out, the root without an edge,
   //! the robot never moved). Only then: longer root edges cut nearer to walls. Off by default
-  //! (= neighbour_radius_m): with 2.5 m the gen_open_1000 mission was stopped by a wall beside
-  //! the Husky in 4 of 5 runs, against 0 of 3 without (docs/planner_tuning.md, "Known limits")
+  //! (= neighbour_radius_m); the shipped ground config sets 2.5 m since the simulator's gate
+  //! keeps only the footprint disc clear (before, gen_open_1000 was stopped by a wall beside the
+  //! Husky in 4 of 5 runs with 2.5 m; docs/planner_tuning.md, "Known limits")
   double root_neighbour_radius_m = 1.6;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
@@ -35,8 +36,8 @@ struct LocalGraphConfig {
   double max_edge_slope_rad = 0.9;  //!< ground: steepest edge (rise over run) kept [rad]
   //! ground: the footprint swept along an edge, checked at the floor against the terrain map
   //! (TerrainMap::floorObstructed) — what the capsule above passes by: low rocks, the foot of a
-  //! wall. radius_m 0 = off. Default radius: the simulated Husky's 0.385 m disc and the diagonal
-  //! cell (0.14 m) of the ring it keeps clear of a wall or a step.
+  //! wall. radius_m 0 = off. Default radius: the simulated Husky's 0.385 m disc and a diagonal
+  //! cell (0.14 m) of margin (docs/graph_planner_node.md, "Floor clearance").
   FloorClearance floor;
   //! ground: an edge whose floor (the terrain map along it) steps by more than floor_step_m
   //! between neighbouring samples (a rock under the body, a ledge, a platform's side) is kept

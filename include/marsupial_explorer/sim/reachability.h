@@ -12,6 +12,22 @@
 
 namespace me {
 
+/// The 8-neighbourhood of a grid cell, in the order the footprint's direction bits use.
+constexpr int kNeighbourDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kNeighbourDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+/// One cell of the footprint disc: its offset from the centre cell, its distance [m], and the
+/// neighbour directions (bit d: kNeighbourDx/Dy[d]) that stay under the footprint: a step between
+/// the cell and such a neighbour lies under the robot; one towards any other lies outside it.
+struct FootprintCell {
+  Vec2i offset = Vec2i::Zero();
+  double distance_m = 0.0;
+  std::uint8_t inner_directions = 0;
+};
+
+/// The cells of a disc of radius_m on a grid of resolution_m, nearest the centre first.
+std::vector<FootprintCell> footprintDisc(double radius_m, double resolution_m);
+
 /// The result: per grid cell up to kMaxLevels floors, each reachable or not.
 class ReachabilityMap {
  public:
