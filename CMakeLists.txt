@@ -83,12 +83,12 @@ endfunction()
 include(cmake/testing.cmake)
 include(cmake/me_common.cmake)
 include(cmake/me_ros.cmake)
-# Core modules, each added by its own issue (OPTIONAL: a module not written yet is skipped).
+# Core modules, one cmake file each (OPTIONAL: a module not written yet is skipped).
 foreach(module sim elevation semantics tsdf planning handoff mission evaluation)
   include(cmake/me_${module}.cmake OPTIONAL)
 endforeach()
 
-# Fault tests (issue 21): malformed and mutated messages for the nodes of every module
+# Fault tests: malformed and mutated messages for the nodes of every module
 # (node_faults.test), a TSDF node killed mid-run and respawned from its autosave
 # (tsdf_restart.test); the libFuzzer harnesses of test/fuzz are built by scripts/fuzz.
 if(CATKIN_ENABLE_TESTING)
@@ -97,6 +97,10 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_generate_messages_py)
   add_rostest(test/rostest/tsdf_restart.test DEPENDENCIES trav_tsdf_node
     ${PROJECT_NAME}_generate_messages_py)
+  # A misspelled key in a shipped config: every node exits 2 naming it.
+  add_rostest(test/rostest/param_typos.test DEPENDENCIES elevation_mapping_node
+    semantic_fusion_node trav_tsdf_node graph_planner_node graph_handoff_node
+    graph_visualizer_node mission_sim_node mission_evaluator_node)
 endif()
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

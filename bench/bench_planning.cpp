@@ -172,13 +172,14 @@ std::vector<me::Vec3i> unique(std::vector<me::Vec3i> blocks) {
 
 /// `fine_terrain`: the planner reads the 0.04 m grid; `floor`: the floor-level edge check on.
 void planningCycle(benchmark::State& state, bool baseline, bool frontier, bool fine_terrain = false,
-                   bool floor = true) {
+                   bool floor = true, bool overhead = true) {
   const Maps& m = maps();
   me::Layer layer(m.layer);
   ScanUpdate scan(m, &layer, frontier);
   me::TsdfVolumetricMap volume(layer, volumeConfig(baseline));
   me::HierarchicalPlannerConfig c = config(baseline);
   if (!floor) c.local_graph.floor.radius_m = 0.0;
+  c.overhead.enabled = overhead;
   me::HierarchicalPlanner planner(c);
   const me::GridTerrainMap& terrain = fine_terrain ? m.terrain_fine : m.terrain;
   const me::PlanarPose robot{me::Vec3d(0.0, 0.0, 0.4), 0.0};
@@ -326,7 +327,13 @@ void BM_PlanningCycleFineTerrain(benchmark::State& state) {
 void BM_PlanningCycleFineTerrainNoFloorCheck(benchmark::State& state) {
   planningCycle(state, false, false, true, false);
 }
+// The openings-overhead rule's cost (a node's column and two rings of columns read upward, for
+// the nodes whose level view is no frontier): the same cycle without it.
+void BM_PlanningCycleNoOverhead(benchmark::State& state) {
+  planningCycle(state, false, false, false, true, false);
+}
 BENCHMARK(BM_PlanningCycle)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PlanningCycleNoOverhead)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFineTerrain)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleFineTerrainNoFloorCheck)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PlanningCycleBaseline)->Unit(benchmark::kMillisecond)->MinTime(3.0);
@@ -350,8 +357,8 @@ void BM_FloorEndAlongPath(benchmark::State& state) {
   }
   state.counters["path_nodes"] = static_cast<double>(path.size());
 }
-// The same path on the centre line only, without the last footprint's reach (the rule before
-// issue 19 sampled only that line): the cost of the two wheel tracks and the reach ahead.
+// The same path on the centre line only, without the last footprint's reach (the observed-floor
+// rule first sampled only that line): the cost of the two wheel tracks and the reach ahead.
 void BM_FloorEndAlongPathCentreLine(benchmark::State& state) {
   const me::Path3d path = floorPath();
   me::FloorRuleConfig c;

@@ -25,7 +25,8 @@ install(TARGETS me_evaluation
 # ROS side: the mission_evaluator node and the offline replay_eval tool share MissionEvaluation
 # (messages → the core). topic_tools: ShapeShifter reads handoff_log of either message type.
 if(TARGET me_ros)
-  add_library(me_evaluation_ros src/ros/mission_evaluator_node.cpp)
+  add_library(me_evaluation_ros src/ros/mission_evaluation.cpp src/ros/mission_evaluator_node.cpp
+    src/ros/node_cpu.cpp)
   target_link_libraries(me_evaluation_ros me_ros me_evaluation topic_tools)
   me_use_ros(me_evaluation_ros)
   target_compile_definitions(me_evaluation_ros PRIVATE
@@ -60,7 +61,7 @@ if(CATKIN_ENABLE_TESTING AND TARGET me_evaluation_ros)
   add_dependencies(test_mission_evaluator_ros mission_evaluator_node)
 endif()
 
-# The short closed-loop mission on stairs_short (issue 9; here because
+# The short closed-loop mission on stairs_short (here because
 # evaluation is the last module): sim_mission.launch with every node, the
 # evaluator's metrics.json checked by a Python test node (~150 simulated seconds).
 if(CATKIN_ENABLE_TESTING AND TARGET mission_sim_node AND TARGET mission_evaluator_node AND

@@ -1,4 +1,4 @@
-# me_mission: the closed-loop mission simulation core (issue 9): the Husky and drone drivers on a
+# me_mission: the closed-loop mission simulation core: the Husky and drone drivers on a
 # simulated world's ground truth. No ROS. The node mission_sim_node publishes their sensors.
 add_library(me_mission
   src/mission/aerial_driver.cpp

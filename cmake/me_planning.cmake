@@ -53,7 +53,7 @@ if(TARGET me_elevation AND TARGET me_tsdf)
   me_add_gtest(test_planning_maps test/planning/test_map_adapters.cpp
     test/planning/test_floor_clearance.cpp test/planning/test_overhead_opening.cpp
     LIBS me_planning_maps)
-  # The planner on maps built from simulated scans (issue 7's three worlds, 10 seeds each).
+  # The planner on maps built from simulated scans (the shipped and generated worlds, 10 seeds each).
   if(TARGET me_sim)
     me_add_gtest(test_planner_sim test/planning/test_planner_sim.cpp LIBS me_planning_maps me_sim)
   endif()

@@ -44,7 +44,7 @@ add_executable(world_render src/tools/world_render.cpp)
 target_link_libraries(world_render me_sim ${OpenCV_LIBS} Boost::program_options)
 target_compile_definitions(world_render PRIVATE ME_WORLDS_DIR="${PROJECT_SOURCE_DIR}/config/worlds")
 
-# Procedural worlds (issue 19): a few seeds of every family against their ground truth.
+# Procedural worlds: a few seeds of every family against their ground truth.
 me_add_gtest(test_world_generator test/sim/test_world_generator.cpp LIBS me_sim)
 
 add_executable(world_gen src/tools/world_gen.cpp)

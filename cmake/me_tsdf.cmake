@@ -3,6 +3,7 @@ add_library(me_tsdf
   src/tsdf/layer.cpp
   src/tsdf/map_io.cpp
   src/tsdf/map_queries.cpp
+  src/tsdf/map_queries_frustum.cpp
   src/tsdf/projective_integrator.cpp
   src/tsdf/range_image.cpp
   src/tsdf/ray_integrator.cpp

@@ -1,5 +1,5 @@
 <launch>
-  <!-- The integrated ground-aerial mission in simulation (issue 9, docs/mission_sim_node.md):
+  <!-- The integrated ground-aerial mission in simulation (docs/mission_sim_node.md):
        mission_sim_node simulates the Husky and the drone in a world of config/worlds/ and publishes
        /clock, their sensors, odometry and TF; ground.launch and aerial.launch run both robots'
        whole pipelines on simulated time. The drone rides on the Husky until its graph_handoff_node

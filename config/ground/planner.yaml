@@ -40,9 +40,9 @@ local_graph:
   floor_min_trav: 0.5          # beside a part of the edge on T^g below this (stairs), the confidence decides
   step_edge_cost: 10.0         # an edge whose floor steps by more than floor_rule/max_step_m weighs 10x: paths go round rocks
 gain:
-  range_m: 10.0                # frustum range for Φ (eq. 6): the OS1's useful range underground
+  range_m: 10.0                # frustum range for Φ (eq. 5): the OS1's useful range underground
   phi_min: 0.35                # frontier: about a third of the frustum unknown (planner_tuning.md)
-confidence:                    # eq. 7-8; calibrated on the simulated worlds, docs/planner_tuning.md
+confidence:                    # eq. 6–7; calibrated on the simulated worlds, docs/planner_tuning.md
   w_g: 4.0                     # > 0.8·w_s + 1: T^g = 0 (stairs) stays below unknown T^g on gravel
   w_s: 3.0
   w_v: 0.5

@@ -33,7 +33,7 @@ aerial:
   max_yaw_rate_radps: 1.0
   radius_m: 0.25               # RobotModel::aerial(): 0.5 m rotor tip to tip
   clearance_margin_m: 0.1      # kept on top of the radius; the aerial planner keeps 0.4 m
-  endurance_s: 480.0           # 8 min of flight (issue 9)
+  endurance_s: 480.0           # 8 min of flight: a small drone's battery
   goal_tolerance_m: 0.2
   command: planned_path        # follow the aerial planner's whole path (3D pure pursuit); or way_point
   lookahead_m: 0.3             # carrot along the path: a bend around a slab is flown, not cut

@@ -305,7 +305,7 @@ EvaluatedPath HierarchicalPlanner::buildCandidate(const std::vector<std::size_t>
     const GraphNode& pw_node = pathways.nodes[path[k]];
     if (k > 0) {
       // Long (refined) edges get intermediate nodes so that no stretch of terrain between two
-      // footprints goes unevaluated (paper eq. 7 is evaluated per node).
+      // footprints goes unevaluated (paper eq. 6 is evaluated per node).
       const Vec3d a = pathways.nodes[path[k - 1]].position, b = pw_node.position;
       const int pieces = static_cast<int>(std::ceil((b - a).norm() / config_.eval_spacing_m));
       for (int i = 1; i < pieces; ++i) {

@@ -27,6 +27,10 @@ std::optional<OverheadOpening> overheadOpening(const Vec3d& node, const Volumetr
   const double top = node.z() + config.max_height_m;
   const std::optional<ColumnRun> own = volume.columnAbove(node, top, config.max_gap_m);
   if (!own) return std::nullopt;
+  // Every ring ceiling ends a run of air that starts at the node's height, so it lies above the
+  // node: air that ends within min_rise_m of the node cannot rise min_rise_m above their median.
+  // Most nodes stand under a ceiling; this spares them the rings' columns.
+  if (!(own->free_top_m >= node.z() + config.min_rise_m)) return std::nullopt;
   OverheadOpening out;
   out.air_top_m = own->free_top_m;
   std::vector<double> ceilings;

@@ -41,7 +41,7 @@ ElevationMappingNode::ElevationMappingNode(ros::NodeHandle& nh, ros::NodeHandle&
   forEachParameter(&params_, [&](const char* name, auto* value) { params.optional(name, value); });
   config_.validate();
   params_.validate();
-  params.warnUnknown();
+  params.rejectUnknown();
   map_ = std::make_unique<ElevationMap>(params_.map);
   risk_ = std::make_unique<TerrainRisk>(params_.risk);
   footprint_ = std::make_unique<FootprintQuery>(params_.footprint);

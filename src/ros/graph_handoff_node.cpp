@@ -108,7 +108,7 @@ GraphHandoffNode::GraphHandoffNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
   readLimits(params, &limits);
   limits.frames = {config_.map_frame};
   config_.validate();
-  params.warnUnknown();
+  params.rejectUnknown();
   colocalizer_ = std::make_unique<ScanColocalizer>(colocalizer);
   registry_ = std::make_unique<HandoffRegistry>(
       limits, [this](const HandoffRequest& r) { return apply(r); },

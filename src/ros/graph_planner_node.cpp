@@ -64,7 +64,7 @@ GraphPlannerNode::GraphPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& nh_priv
   config_.validate();
   planner_params.validate();
   handoff.validate();
-  params.warnUnknown();
+  params.rejectUnknown();
 
   stall_ = std::make_unique<StallMonitor>(stall);
   mode_ = planner_params.planner.mode;
@@ -335,7 +335,7 @@ void GraphPlannerNode::maybeHandoff(const PlanResult& r, const PlanarPose& robot
   HandoffRequest request{HandoffId(next_handoff_id_), *unified, *r.deployment};
   // The core's zone carries no header; the aerial side validates its frame (map_frame).
   request.deployment.header = unified->header;
-  // The full map's size next to the graph's: "graph, not map" (issue 8), from the mirror.
+  // The full map's size next to the graph's: "graph, not map", from the mirror.
   const std::uint64_t map_bytes = mirror_->layer().voxelCount() * sizeof(TsdfVoxel);
   if (handoff_->submit(request, map_bytes)) {
     ROS_INFO("deployment zone %lu: handing off %zu nodes as handoff %lu", r.deployment->id.value(),

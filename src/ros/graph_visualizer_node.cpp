@@ -14,7 +14,7 @@ GraphVisualizerNode::GraphVisualizerNode(ros::NodeHandle& nh, ros::NodeHandle& n
       .optional("edge_width_m", &config_.edge_width_m)
       .optional("marker_lifetime_s", &config_.marker_lifetime_s);
   config_.validate();
-  params.warnUnknown();
+  params.rejectUnknown();
 
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, true);
   graph_sub_ = nh.subscribe("graph", 5, &GraphVisualizerNode::graphCallback, this);

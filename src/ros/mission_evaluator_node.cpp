@@ -1,237 +1,17 @@
-// MissionEvaluation (mission messages → the ROS-free evaluation core) and MissionEvaluatorNode.
+// MissionEvaluatorNode: subscriptions, TF and ground-truth poses, per-node CPU, the report service.
+// The messages' evaluation is MissionEvaluation (mission_evaluation.cpp).
 #include "marsupial_explorer/ros/mission_evaluator_node.h"
 
 #include "marsupial_explorer/ros/diagnostics.h"
 #include "marsupial_explorer/ros/param_reader.h"
 #include "marsupial_explorer/sim/robot_model.h"
 
-#include <ros/master.h>
-#include <ros/network.h>
-#include <ros/this_node.h>
-#include <tf2_eigen/tf2_eigen.h>
-#include <xmlrpcpp/XmlRpcClient.h>
+#include "marsupial_explorer/ros/node_cpu.h"
 
-#include <unistd.h>
+#include <tf2_eigen/tf2_eigen.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <iostream>
-#include <sstream>
-
-namespace me {
-namespace {
-
-// A message stamped 0 (a publisher that left the header empty) counts at its arrival: a zero
-// stamp would otherwise set the mission's start to t = 0 and every relative time with it.
-double stampOrNow(const ros::Time& stamp) {
-  return (stamp.isZero() ? ros::Time::now() : stamp).toSec();
-}
-
-std::string valueOf(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
-  for (const auto& kv : s.values) {
-    if (kv.key == key) return kv.value;
-  }
-  return {};
-}
-
-/// The number in `text`, or NaN when it is not one ("unknown on the aerial side").
-double numberOf(const std::string& text) {
-  if (text.empty()) return kNoValue;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(v) ? v : kNoValue;
-}
-
-Vec3d toVec(const geometry_msgs::Point& p) { return Vec3d(p.x, p.y, p.z); }
-
-}  // namespace
-
-MissionEvaluation::MissionEvaluation(const Config& config) : config_(config) {
-  world_ = World::fromYamlFile(resolveWorldFile(config_.world, config_.worlds_dir));
-  reach_ =
-      Reachability(RobotModel::husky().reachabilityConfig()).compute(world_, world_.info().start_W);
-  if (!reach_.start_valid) {
-    throw std::runtime_error("world '" + config_.world +
-                             "': the ground robot's start is not drivable");
-  }
-  grid_ = std::make_unique<FreeSpaceGrid>(world_, reach_, config_.grid);
-  coverage_ = std::make_unique<CoverageTracker>(world_, *grid_, config_.coverage);
-  metrics_ = std::make_unique<MissionMetrics>(reach_, *grid_, config_.metrics);
-  report_ = std::make_unique<ReportWriter>(world_, config_.report);
-  metrics_->setWorldName(world_.info().name);
-}
-
-void MissionEvaluation::onPose(EvalRobot r, double t_s, const Transform& T_map_B) {
-  if (!std::isfinite(t_s) || !T_map_B.matrix().allFinite()) {
-    metrics_->note("non-finite robot poses were dropped");
-    return;
-  }
-  t_last_ = t_s;
-  metrics_->observeTime(t_s);
-  const Vec3d p = T_map_B.translation();
-  if (r == EvalRobot::kGround) {
-    ground_p_ = p;
-  } else if (!aerial_flying_ && ground_p_ &&
-             (p - *ground_p_).norm() > config_.takeoff_separation_m) {
-    aerial_flying_ = true;
-  }
-  // While it rides on the ground robot the aerial robot is cargo: its sensor does not explore.
-  if (r == EvalRobot::kAerial && !aerial_flying_) return;
-  coverage_->update(r, t_s, T_map_B);
-}
-
-void MissionEvaluation::onDeploymentZone(const marsupial_explorer::DeploymentZone& z,
-                                         const Transform& T_map_frame) {
-  DeploymentRecord d;
-  d.t_s = stampOrNow(z.header.stamp);
-  d.id = z.id;
-  d.p_W = T_map_frame * toVec(z.pose.position);
-  d.path_confidence = z.path_confidence;
-  d.reason = z.reason;
-  metrics_->addDeployment(d);
-}
-
-void MissionEvaluation::onAerialDeploymentZone(const marsupial_explorer::DeploymentZone& z) {
-  aerial_zone_bytes_ = ros::serialization::serializationLength(z);
-  if (unified_bytes_ > 0) {
-    // HandoffGraph request = id (8 B) + graph + zone: what crossed, as the aerial side received it.
-    metrics_->setPayloadEstimate(8.0 + unified_bytes_ + aerial_zone_bytes_,
-                                 "aerial unified_graph + deployment_zone");
-  }
-}
-
-void MissionEvaluation::onHandoffLog(const diagnostic_msgs::DiagnosticArray& log) {
-  for (const auto& s : log.status) {
-    HandoffRecord r;
-    r.t_s = stampOrNow(log.header.stamp);
-    r.id = std::strtoull(valueOf(s, "id").c_str(), nullptr, 10);
-    r.outcome = valueOf(s, "outcome");
-    r.payload_bytes = numberOf(valueOf(s, "payload_bytes"));
-    r.map_bytes = numberOf(valueOf(s, "map_bytes"));
-    if (!(r.map_bytes > 0.0)) r.map_bytes = kNoValue;
-    r.message = s.message;
-    metrics_->addHandoff(r);
-  }
-}
-
-#ifdef ME_HAVE_HANDOFF_LOG_MSG
-void MissionEvaluation::onHandoffLog(const marsupial_explorer::HandoffLog& log) {
-  using marsupial_explorer::HandoffLog;
-  HandoffRecord r;
-  r.t_s = stampOrNow(log.header.stamp);
-  r.id = log.id;
-  switch (log.outcome) {
-    case HandoffLog::ACCEPTED:
-      r.outcome = "accepted";
-      break;
-    case HandoffLog::REFUSED:
-      r.outcome = "refused";
-      break;
-    case HandoffLog::REPEATED:
-      r.outcome = "repeated";
-      break;
-    case HandoffLog::GAVE_UP:
-      r.outcome = "gave up";
-      break;
-    default:
-      r.outcome = "outcome " + std::to_string(log.outcome);
-  }
-  r.payload_bytes = static_cast<double>(log.payload_bytes);
-  r.map_bytes = log.map_bytes > 0 ? static_cast<double>(log.map_bytes) : kNoValue;
-  r.message = log.side + ": " + log.reason;
-  metrics_->addHandoff(r);
-}
-#endif
-
-void MissionEvaluation::onTsdfBlocks(const marsupial_explorer::VoxelBlockArray& msg) {
-  if (msg.full_map) {
-    block_bytes_.clear();
-    block_bytes_sum_ = 0;
-  }
-  for (const auto& b : msg.blocks) {
-    const auto key = std::make_tuple(b.index_x, b.index_y, b.index_z);
-    auto [it, inserted] = block_bytes_.emplace(key, 0);
-    block_bytes_sum_ -= it->second;
-    it->second = b.data.size();
-    block_bytes_sum_ += it->second;
-  }
-  // The same measure as HandoffLog.map_bytes: the voxel data of every block of the map.
-  metrics_->setMapBytes(static_cast<double>(block_bytes_sum_), "tsdf_blocks voxel data");
-}
-
-void MissionEvaluation::onUnifiedGraph(const marsupial_explorer::NavigationGraph& g,
-                                       const Transform& T_map_frame) {
-  unified_bytes_ = ros::serialization::serializationLength(g);
-  if (aerial_zone_bytes_ > 0) {
-    metrics_->setPayloadEstimate(8.0 + unified_bytes_ + aerial_zone_bytes_,
-                                 "aerial unified_graph + deployment_zone");
-  }
-  // The graph reached the aerial robot: from now on its flight counts.
-  aerial_flying_ = true;
-  unified_points_.clear();
-  for (const auto& n : g.nodes)
-    unified_points_.push_back({T_map_frame * toVec(n.position), n.is_frontier != 0});
-  updateGraphs();
-}
-
-void MissionEvaluation::onGraph(EvalRobot r, const marsupial_explorer::NavigationGraph& g,
-                                const Transform& T_map_frame) {
-  auto& pts = graph_points_[static_cast<int>(r)];
-  pts.clear();
-  for (const auto& n : g.nodes)
-    pts.push_back({T_map_frame * toVec(n.position), n.is_frontier != 0});
-  updateGraphs();
-}
-
-void MissionEvaluation::updateGraphs() {
-  metrics_->setGraph(EvalRobot::kGround, graph_points_[0]);
-  std::vector<GraphPoint> aerial = graph_points_[1];
-  aerial.insert(aerial.end(), unified_points_.begin(), unified_points_.end());
-  metrics_->setGraph(EvalRobot::kAerial, aerial);
-}
-
-void MissionEvaluation::onPlannerStatus(EvalRobot r, double t_s, const std::string& text) {
-  metrics_->addPlannerStatus(r, t_s, text);
-}
-
-void MissionEvaluation::onDiagnostics(const diagnostic_msgs::DiagnosticArray& a) {
-  const double t = stampOrNow(a.header.stamp);
-  std::vector<NodeCpuRecord> cpu;
-  for (const auto& s : a.status) {
-    if (s.name == "mission_sim: ground") {
-      const std::string stuck = valueOf(s, "stuck");
-      metrics_->addSimStatus(t, "ground: " + s.message, stuck.empty() ? -1 : stuck == "true",
-                             valueOf(s, "fall") == "true");
-    } else if (s.name == "mission_sim: aerial") {
-      if (valueOf(s, "flying") == "true") aerial_flying_ = true;
-      metrics_->addSimStatus(t, "aerial: " + s.message, 0);
-    } else if (s.name == "mission_sim: clock") {
-      const double rtf = numberOf(valueOf(s, "realtime_factor_overall"));
-      if (std::isfinite(rtf)) metrics_->setRealtimeFactor(rtf);
-    } else if (s.name == "mission_evaluator") {
-      // The live evaluator's own record (replay of a bag that recorded /diagnostics).
-      const double rtf = numberOf(valueOf(s, "realtime_factor"));
-      if (std::isfinite(rtf)) metrics_->setRealtimeFactor(rtf);
-      for (const auto& kv : s.values) {
-        if (kv.key.rfind("cpu_s ", 0) != 0) continue;
-        NodeCpuRecord c;
-        c.node = kv.key.substr(6);
-        c.cpu_s = numberOf(kv.value);
-        c.wall_s = numberOf(valueOf(s, "wall_s"));
-        c.sim_s = numberOf(valueOf(s, "sim_s"));
-        cpu.push_back(c);
-      }
-    }
-  }
-  if (!cpu.empty()) metrics_->setNodeCpu(cpu);
-}
-
-std::vector<std::string> MissionEvaluation::writeReport(const std::string& dir) const {
-  return report_->write(dir, *metrics_, *coverage_);
-}
-
-}  // namespace me
 
 namespace me {
 namespace {
@@ -246,46 +26,6 @@ Transform poseToTransform(const geometry_msgs::Pose& p) {
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = Vec3d(p.position.x, p.position.y, p.position.z);
   return T;
-}
-
-/// User + system CPU time of a process [s], NaN if it cannot be read.
-double processCpuS(int pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(f, line)) return kNoValue;
-  // Fields after the command name (which may hold spaces) in parentheses.
-  const auto close = line.rfind(')');
-  if (close == std::string::npos) return kNoValue;
-  std::istringstream in(line.substr(close + 2));
-  std::string field;
-  double utime = kNoValue, stime = kNoValue;
-  for (int i = 3; in >> field; ++i) {
-    if (i == 14) utime = std::atof(field.c_str());
-    if (i == 15) {
-      stime = std::atof(field.c_str());
-      break;
-    }
-  }
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
-/// The pid of a ROS node (its XML-RPC getPid), -1 when it cannot be asked.
-int nodePid(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, false)) return -1;
-  std::string host;
-  std::uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue req, res;
-  req[0] = ros::this_node::getName();
-  if (!client.execute("getPid", req, res) || res.getType() != XmlRpc::XmlRpcValue::TypeArray ||
-      res.size() < 3 || res[2].getType() != XmlRpc::XmlRpcValue::TypeInt) {
-    return -1;
-  }
-  return static_cast<int>(res[2]);
 }
 
 }  // namespace
@@ -339,7 +79,7 @@ MissionEvaluatorNode::MissionEvaluatorNode(ros::NodeHandle& nh, ros::NodeHandle&
   check(mission_duration_s_, GE, 0.0, "mission_duration_s");
   check(truth_max_age_s_, GT, 0.0, "truth_max_age_s");
   checkNotEmpty(report_dir_, "report_dir");
-  p.warnUnknown();
+  p.rejectUnknown();
   const ros::WallTime t0 = ros::WallTime::now();
   eval_ = std::make_unique<MissionEvaluation>(c);
   ROS_INFO(

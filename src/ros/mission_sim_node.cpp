@@ -118,7 +118,7 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
   config_.validate();
   gc.validate();
   ac.validate();
-  params.warnUnknown();
+  params.rejectUnknown();
 
   const std::string file = resolveWorldFile(config_.world, ME_WORLDS_DIR);
   world_ = std::make_unique<World>(World::fromYamlFile(file));

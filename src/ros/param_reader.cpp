@@ -3,6 +3,7 @@
 #include <ros/console.h>
 #include <ros/param.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace me {
@@ -68,6 +69,7 @@ std::vector<std::string> ParamReader::unknownParameters() const {
     }
     if (!known) unknown.push_back(p);
   }
+  std::sort(unknown.begin(), unknown.end());
   return unknown;
 }
 
@@ -77,6 +79,15 @@ std::size_t ParamReader::warnUnknown() const {
     ROS_WARN("parameter '%s' is set but not used by this node (misspelled?)", p.c_str());
   }
   return unknown.size();
+}
+
+void ParamReader::rejectUnknown() const {
+  const auto unknown = unknownParameters();
+  if (unknown.empty()) return;
+  std::string others;
+  for (std::size_t i = 1; i < unknown.size(); ++i) others += ", '" + unknown[i] + "'";
+  throw ConfigError(unknown.front(), std::string("is set but not used by this node (misspelled?)") +
+                                         (others.empty() ? "" : "; so are" + others));
 }
 
 }  // namespace me

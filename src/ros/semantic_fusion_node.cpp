@@ -74,7 +74,7 @@ SemanticFusionNode::SemanticFusionNode(ros::NodeHandle& nh, ros::NodeHandle& nh_
     : tf_listener_(tf_buffer_) {
   ParamReader params(nh_private);
   config_ = readConfig(params);
-  params.warnUnknown();
+  params.rejectUnknown();
   segmenter_ = makeSegmenter(config_);
   fusion_ = std::make_unique<SemanticFusion>(config_.fusion);
 

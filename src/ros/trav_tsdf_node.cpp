@@ -102,7 +102,7 @@ TravTsdfNode::TravTsdfNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
     : tf_listener_(tf_buffer_) {
   ParamReader params(nh_private);
   config_ = readConfig(params);
-  params.warnUnknown();
+  params.rejectUnknown();
   layer_ = std::make_unique<Layer>(config_.layer);
   integrator_ = makeTsdfIntegrator(config_.integrator, layer_.get());
   restoreAutosave();

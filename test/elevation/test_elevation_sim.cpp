@@ -1,10 +1,10 @@
-// The elevation map on simulated bags (issue 4, "Simulated"): make_bag's writer drives the Husky
-// through stairs_gallery and mixed_terrain, the bag is read back with rosbag and every cloud goes
-// through the node's PointCloud2 parser and update sequence (move, integrate, updateChanged) with
-// the shipped Husky parameters. The traversable / untraversable split of T^g is compared with
-// the simulator's exact geometry on every cell with a known T^g; the stairs must be untraversable.
-// Also: the node's parser reads the real Luminar clouds and the simulated ones exactly as the
-// simulator's field-descriptor parser does.
+// The elevation map on simulated bags (the node's parsing and update sequence, no roscore):
+// make_bag's writer drives the Husky through stairs_gallery and mixed_terrain, the bag is read back
+// with rosbag and every cloud goes through the node's PointCloud2 parser and update sequence (move,
+// integrate, updateChanged) with the shipped Husky parameters. The traversable / untraversable
+// split of T^g is compared with the simulator's exact geometry on every cell with a known T^g; the
+// stairs must be untraversable. Also: the node's parser reads the real Luminar clouds and the
+// simulated ones exactly as the simulator's field-descriptor parser does.
 #include "marsupial_explorer/common/transform.h"
 #include "marsupial_explorer/elevation/elevation_params.h"
 #include "marsupial_explorer/ros/cloud_decode.h"

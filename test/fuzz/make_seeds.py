@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the seed corpora of the libFuzzer harnesses (test/fuzz/<harness>/, docs/fuzzing.md):
-small valid inputs of each format and the bad classes of issue 21 (short data, a lying header,
+small valid inputs of each format and the bad classes a node must survive (short data, a lying header,
 garbage, truncation, wrong format). Deterministic; run it again after changing a harness's
 input layout: /usr/bin/python3 test/fuzz/make_seeds.py. The world corpus also takes the shipped
 worlds (config/worlds, test/data/worlds) as they are. Inputs a fuzzer found and a fix made pass
@@ -65,7 +65,7 @@ def cloud_seeds():
           cloud(1, 2, 26, 52, xyz64, struct.pack("<dddH", 1e40, 0, 0, 3) +
                 struct.pack("<dddH", 1, 2, 3, 4)))
     write("cloud_decode", "empty_cloud", cloud(0, 0, 12, 0, XYZ, b""))
-    # the classes of issue 21
+    # the bad classes
     write("cloud_decode", "short_data", cloud(1, 100, 12, 1200, XYZ, pts))
     write("cloud_decode", "long_data", cloud(1, 3, 12, 36, XYZ, pts + b"\0" * 12))
     write("cloud_decode", "lying_row_step", cloud(1, 3, 12, 24, XYZ, pts[:24]))
@@ -117,7 +117,7 @@ def pcd_seeds():
     write("pcd", "rgb_u8_double.pcd",
           pcd_header(["x", "y", "z", "rgb", "t"], [8, 8, 8, 4, 1], "FFFUU", 1, 1, "binary") +
           struct.pack("<dddIB", 1, 2, 3, 0xFF00FF, 7))
-    # the classes of issue 21
+    # the bad classes
     write("pcd", "lying_points.pcd",
           pcd_header(xyzi, [4] * 4, "FFFF", 2000000000, 1, "binary") + binary)
     write("pcd", "lying_compressed_size.pcd",
@@ -154,7 +154,7 @@ def ply_seeds():
           ply_header("binary_little_endian", 1, props[:3],
                      "element camera 2\nproperty float k\n").encode() + b"end_header\n" +
           struct.pack("<ff", 9, 9) + struct.pack("<fff", 1, 2, 3))
-    # the classes of issue 21
+    # the bad classes
     write("ply", "lying_count.ply", ply_header("binary_little_endian", 40000000,
                                                props).encode() + b"end_header\n" + b"\0" * 26)
     write("ply", "truncated.ply", ply_header("ascii", 3, props) + "end_header\n1 2 3 4\n")
@@ -197,7 +197,7 @@ def tsdf_seeds():
     write("tsdf_map", "one_block", tsdf_file(0.1, 8, [((0, 0, 0), surface)]))
     write("tsdf_map", "two_blocks_negative_index",
           tsdf_file(0.2, 8, [((-3, 1, -1), unobserved), ((0, 0, 0), surface)]))
-    # the classes of issue 21
+    # the bad classes
     write("tsdf_map", "lying_block_count", tsdf_file(0.1, 8, [((0, 0, 0), surface)], claimed=318))
     write("tsdf_map", "truncated", tsdf_file(0.1, 8, [((0, 0, 0), surface)])[:3000])
     write("tsdf_map", "bad_version", tsdf_file(0.1, 8, [], version=7))
@@ -225,7 +225,7 @@ def elevation_seeds():
     step = [0.0 if (i % 32) < 16 else 0.4 for i in range(16 * 16 * 4)]
     write("elevation_map", "step_64x16", elevation_file(0.05, 64, 16, 100, -8,
                                                          step[:1024], [1e-3] * 1024))
-    # the classes of issue 21
+    # the bad classes
     write("elevation_map", "lying_size",
           elevation_file(0.1, 30000, 30000, 0, 0, heights, variances))
     write("elevation_map", "truncated",
@@ -289,7 +289,7 @@ def image_seeds():
           image(4, 4, 8, "mono16", depth16) + info(4, 4))
     write("image", "padded_rows", b"\0" + image(2, 3, 8, "8UC1", bytes(16)) +
           image(2, 3, 12, "16UC1", bytes(24)) + info(3, 2))
-    # the classes of issue 21
+    # the bad classes
     write("image", "short_data", b"\0" + image(4, 4, 4, "mono8", labels[:10]) +
           image(4, 4, 8, "16UC1", depth16) + info(4, 4))
     write("image", "lying_step", b"\0" + image(4, 4, 2, "mono8", labels) +

@@ -1,4 +1,4 @@
-// ScanColocalizer on simulated scans of both robots (issue 8, Tests, first bullet): the ground
+// ScanColocalizer on simulated scans of both robots: the ground
 // robot's OS1-64 scan in `map` and the aerial robot's own scan, taken from another pose and height
 // in the same simulated world, in an `aerial/odom` frame that differs from `map` by a random yaw
 // (up to 180°) and translation (up to 5 m). Bound: error < 0.1 m and < 1° in ≥ 95 % of 20 cases.

@@ -1,4 +1,4 @@
-// Two hosts, one master, the radio link cut during the handoff (issue 8, Tests, last bullet). The
+// Two hosts, one master, the radio link cut during the handoff. The
 // test makes two network namespaces joined by a veth pair — "ground" 10.213.0.1 (rosmaster and
 // the ground side's HandoffClient) and "aerial" 10.213.0.2 (graph_handoff_node) — each process
 // with its own ROS_IP. The ground side submits a handoff while the link is down (the drone's end

@@ -1,4 +1,4 @@
-// The planner on maps built from simulated scans (issue 7): the three worlds' scenarios, the maps
+// The planner on maps built from simulated scans: the three worlds' scenarios, the maps
 // built through the core libraries, and the issue's criteria per seed. Shared by
 // test_planner_sim.cpp (the evaluation with the shipped values) and its disabled sensitivity
 // sweep (docs/planner_tuning.md). No ROS.

@@ -1,4 +1,4 @@
-// Eqs. 6–8 exactly, including the penalty case and unknown values.
+// Eqs. 5–7 exactly, including the penalty case and unknown values.
 #include "marsupial_explorer/common/config_check.h"
 #include "marsupial_explorer/planning/confidence.h"
 #include "marsupial_explorer/planning/volumetric_gain.h"
@@ -10,7 +10,7 @@
 namespace me {
 namespace {
 
-TEST(Confidence, NodeConfidenceIsTheSigmoidOfEq7) {
+TEST(Confidence, NodeConfidenceIsTheSigmoidOfEq6) {
   ConfidenceConfig c;
   c.w_g = 2.0;
   c.w_s = 1.5;
@@ -27,7 +27,7 @@ TEST(Confidence, NodeConfidenceIsTheSigmoidOfEq7) {
   EXPECT_GT(e.nodeConfidence(1.0, 1.0, 0.0), e.nodeConfidence(0.9, 1.0, 0.0));
 }
 
-TEST(Confidence, PathConfidenceIsEq8WithPenalty) {
+TEST(Confidence, PathConfidenceIsEq7WithPenalty) {
   ConfidenceConfig c;
   c.c_crit = 0.7;
   c.lambda = 2.0;
@@ -57,7 +57,7 @@ TEST(Confidence, ConfigIsValidated) {
   EXPECT_THROW(ConfidenceEvaluator{c}, ConfigError);
 }
 
-TEST(VolumetricGain, IsEq6OnNormalisedCounts) {
+TEST(VolumetricGain, IsEq5OnNormalisedCounts) {
   VolumetricGainConfig c;
   c.w_unknown = 1.0;
   c.w_free = 0.2;

@@ -83,7 +83,7 @@ GraphNode routeNode(std::uint64_t id, const Vec3d& p) {
   return n;
 }
 
-// Issue 19, held-out world 2001: the frontiers at the foot of the stairs, seen 7-9 m from the
+// Held-out world_gen world 2001: the frontiers at the foot of the stairs, seen 7-9 m from the
 // junction the robot drove through, were dropped (no trajectory node within link_radius_m); the
 // robot explored a dead-end branch and stopped as "complete". A frontier keeps the local graph's
 // route to it, and the repositioning path follows that route.

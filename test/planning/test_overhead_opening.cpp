@@ -1,4 +1,4 @@
-// Openings overhead (overhead_opening.h, issue 19's shafts) on hand-built TSDF maps: a dead-end
+// Openings overhead (overhead_opening.h: shafts) on hand-built TSDF maps: a dead-end
 // tunnel (floor 0, ceiling 2.8 m) with a shaft of radius 1.2 m over its end, observed as the ground
 // robot's LiDAR leaves it (the shaft's air up to 3.8 m, unknown above), against the ceilings that
 // must not read as openings: a closed one, one not observed yet, a vault lower than the rise.

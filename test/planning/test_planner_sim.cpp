@@ -1,6 +1,6 @@
-// The hierarchical planner on maps built from simulated scans (issue 7, "On maps built from the
-// simulator's ground truth through the core libraries"), with the shipped planner values (the
-// core Config defaults = config/ground/planner.yaml), over 10 seeds (LocalGraphConfig::seed) per
+// The hierarchical planner on maps built from simulated scans (ray-cast from the simulator's
+// ground truth into the real TSDF and elevation map), with the shipped planner values (the core
+// Config defaults = config/ground/planner.yaml), over 10 seeds (LocalGraphConfig::seed) per
 // world. Scenarios, maps and criteria: sim_planner_scenarios.h. Per-seed figures are printed.
 //
 // DISABLED_SensitivitySweep prints the pass counts (seeds 1-5) with each calibrated value moved up
@@ -23,17 +23,29 @@ namespace {
 constexpr int kSeeds = 10;
 constexpr int kSweepSeeds = 5;  // the sweep's 15 configurations: seeds 1-5 each
 
-TEST(PlannerOnSimMaps, StairsGalleryDeploysAtTheFootOfTheStairs) {
-  const SimMaps maps(stairsGalleryScenario());
+/// Runs `plan_and_check` for the local-graph seeds 1..kSeeds (it plans into *r and says whether
+/// the plan passes, and why not), prints one line per seed, and returns how many passed.
+int passingSeeds(
+    const std::string& label,
+    const std::function<bool(int seed, PlanResult* r, std::string* why)>& plan_and_check) {
   int pass = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const PlanResult r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+    PlanResult r;
     std::string why;
-    const bool ok = stairsGalleryPasses(r, &why);
+    const bool ok = plan_and_check(seed, &r, &why);
     pass += ok;
-    std::cout << "stairs_gallery seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
+    std::cout << label << " seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
               << describePlan(r) << "\n";
   }
+  return pass;
+}
+
+TEST(PlannerOnSimMaps, StairsGalleryDeploysAtTheFootOfTheStairs) {
+  const SimMaps maps(stairsGalleryScenario());
+  const int pass = passingSeeds("stairs_gallery", [&](int seed, PlanResult* r, std::string* why) {
+    *r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+    return stairsGalleryPasses(*r, why);
+  });
   EXPECT_GE(pass, 9) << "seeds with a deployment zone at the foot of the stairs";
 }
 
@@ -42,19 +54,13 @@ TEST(PlannerOnSimMaps, StairsGalleryDeploysAtTheFootOfTheStairs) {
 // and 4 seeds had no confident path into it.)
 TEST(PlannerOnSimMaps, TunnelJunctionHasAConfidentPathIntoEveryBranchAndNoDeployment) {
   const SimMaps maps(tunnelJunctionScenario());
-  int pass = 0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
+  const int pass = passingSeeds("tunnel_junction", [&](int seed, PlanResult* r, std::string* why) {
     const HierarchicalPlannerConfig c = shippedPlannerConfig(seed);
-    const PlanResult r = planOnSimMaps(maps, c);
-    std::string why;
-    const bool ok = tunnelJunctionPasses(r, c.deployment.go_threshold, &why);
-    pass += ok;
-    std::cout << "tunnel_junction seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
-              << describePlan(r) << "\n";
-    EXPECT_FALSE(r.deployment.has_value()) << "seed " << seed;
-    EXPECT_EQ(r.decision.decision, Decision::kExplore) << "seed " << seed;
-    EXPECT_TRUE(ok) << "seed " << seed << ": " << why;
-  }
+    *r = planOnSimMaps(maps, c);
+    EXPECT_FALSE(r->deployment.has_value()) << "seed " << seed;
+    EXPECT_EQ(r->decision.decision, Decision::kExplore) << "seed " << seed;
+    return tunnelJunctionPasses(*r, c.deployment.go_threshold, why);
+  });
   EXPECT_EQ(pass, kSeeds) << "seeds with a confident path into all four branches";
 }
 
@@ -74,7 +80,7 @@ TEST(PlannerOnSimMaps, MixedTerrainPrefersTheDryRoute) {
   }
 }
 
-// A negative obstacle (issue 19): the floor ends at a 3.5 m ledge. From 3 m before it the robot
+// A negative obstacle: the floor ends at a 3.5 m ledge. From 3 m before it the robot
 // may drive nearer, never over it; from 1 m before it, it deploys at the ledge.
 TEST(PlannerOnSimMaps, DropCavernIsNeverDrivenOverAndDeploysAtTheLedge) {
   const SimMaps far(dropCavernScenario(17.0));
@@ -97,20 +103,17 @@ TEST(PlannerOnSimMaps, DropCavernIsNeverDrivenOverAndDeploysAtTheLedge) {
   EXPECT_GE(deployed, 9) << "seeds with a deployment zone at the ledge";
 }
 
-// An opening overhead (issue 19): a generated world's dead end under a shaft up to a loft. The
+// An opening overhead: a generated world's dead end under a shaft up to a loft. The
 // Husky's level LiDAR never looks up into it; the planner deploys for the view up the shaft.
 TEST(PlannerOnSimMaps, AShaftOverADeadEndDeploysUnderIt) {
   const SimMaps maps(generatedShaftScenario());
-  int deployed = 0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    std::string why;
-    const PlanResult r = planOnSimMaps(maps, shippedPlannerConfig(seed));
-    const bool ok = shaftDeploys(r, maps.world, Vec2d(19.353, 1.031), &why);
-    deployed += ok;
-    std::cout << "gen_shaft_1100 seed " << seed << (ok ? " pass: " : " FAIL (" + why + "): ")
-              << describePlan(r) << "\n";
-    EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;
-  }
+  const int deployed =
+      passingSeeds("gen_shaft_1100", [&](int seed, PlanResult* r, std::string* why) {
+        *r = planOnSimMaps(maps, shippedPlannerConfig(seed));
+        std::string unsafe;
+        EXPECT_TRUE(followedPathSafe(*r, maps.world, &unsafe)) << "seed " << seed << ": " << unsafe;
+        return shaftDeploys(*r, maps.world, Vec2d(19.353, 1.031), why);
+      });
   EXPECT_GE(deployed, 9) << "seeds with a deployment zone under the shaft";
 }
 
@@ -125,17 +128,20 @@ TEST(PlannerOnSimMaps, TheRootReachesPastTheLidarsBlindRingAtTheStart) {
   UnknownClearingConfig clearing;  // launch/ground.launch: 1.5 m, 0.1-1.0 m above base_link
   clearing.radius_m = 1.5;
   clearUnknownAroundBase(&maps.layer, Vec3d(1.234, -0.853, 0.0), clearing, 1e-4f, 0.3f);
-  int exploring = 0;
+  int exploring = 0, exploring_without = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     std::string why;
     HierarchicalPlannerConfig c = shippedPlannerConfig(seed);
-    c.local_graph.root_neighbour_radius_m = 2.5;  // off in the shipped config (Known limits)
+    ASSERT_DOUBLE_EQ(c.local_graph.root_neighbour_radius_m, 2.5);  // the shipped reach
     const PlanResult r = planOnSimMaps(maps, c);
     std::cout << "gen_shaft_1100 start seed " << seed << ": " << describePlan(r) << "\n";
     exploring += r.decision.decision == Decision::kExplore;
     EXPECT_TRUE(followedPathSafe(r, maps.world, &why)) << "seed " << seed << ": " << why;
+    c.local_graph.root_neighbour_radius_m = c.local_graph.neighbour_radius_m;  // no longer reach
+    exploring_without += planOnSimMaps(maps, c).decision.decision == Decision::kExplore;
   }
   EXPECT_GE(exploring, 9) << "seeds whose graph leads the robot away from its start";
+  EXPECT_LE(exploring_without, 1) << "the same without the root's longer reach";
   HierarchicalPlannerConfig c = shippedPlannerConfig(1);
   c.local_graph.root_neighbour_radius_m = c.local_graph.neighbour_radius_m - 0.1;
   EXPECT_THROW(HierarchicalPlanner{c}, ConfigError);

@@ -1,4 +1,4 @@
-// The mission over two namespaces (issue 8, Tests, third bullet): a stairs_gallery bag written by
+// The mission over two namespaces, as on two robots' computers: a stairs_gallery bag written by
 // the sim library is replayed on simulated time into /ground (ground.launch); the drone rides on
 // the Husky (aerial.launch): its LiDAR is the same scan, re-published in aerial/lidar, and its
 // odometry frame aerial/odom is a known transform away from map. The test co-localizes the two

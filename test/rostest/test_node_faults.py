@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Fault test of the real nodes (node_faults.test, issue 21): elevation_mapping_node,
+"""Fault test of the real nodes (node_faults.test): elevation_mapping_node,
 semantic_fusion_node, trav_tsdf_node, graph_planner_node and graph_handoff_node, each started from
 its launch file with the shipped config. Each node gets, in turn:
-  1. the malformed classes of issue 21 (data shorter or longer than the header says, a lying
+  1. the malformed classes (data shorter or longer than the header says, a lying
      row_step, missing or mistyped fields, big-endian data; images with short data, a lying step,
      unknown encodings, a zero focal length, mismatched sizes; grids with wrong layer sizes;
      block arrays of another geometry or with short blocks; graphs with dangling edges,

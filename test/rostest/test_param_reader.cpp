@@ -82,6 +82,19 @@ TEST(ParamReader, ReportsParametersNoOneRead) {
   EXPECT_EQ(unknown, (std::vector<std::string>{"/reader/nested/a", "/reader/nested/b",
                                                "/reader/voxel_size_mm"}));
   EXPECT_EQ(r.warnUnknown(), 3u);
+  try {
+    r.rejectUnknown();
+    ADD_FAILURE() << "no ConfigError for the unknown parameters";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "/reader/nested/a");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'/reader/voxel_size_mm'"), std::string::npos) << what;
+    EXPECT_NE(what.find("misspelled"), std::string::npos) << what;
+  }
+  int a = 0, b = 0;
+  r.optional("voxel_size_mm", &voxel).optional("nested/a", &a).optional("nested/b", &b);
+  EXPECT_EQ(a + b, 3);
+  EXPECT_NO_THROW(r.rejectUnknown());  // now every one has been read
 }
 
 }  // namespace

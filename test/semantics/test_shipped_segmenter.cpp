@@ -2,7 +2,7 @@
 // 640x480 images through OnnxSegmenter, scored per pixel (recall per class, pixel accuracy) on
 // pixels with a ground-truth class and depth: frames of the shipped worlds from seeds never used
 // in training (>= 90 % pixel accuracy, >= 80 % per class), and frames of generated worlds from
-// evaluation seeds (world_gen seeds >= 2000, never trained on; issue 19: >= 95 % pixel accuracy,
+// evaluation seeds (world_gen seeds >= 2000, never trained on; the targets: >= 95 % pixel accuracy,
 // >= 90 % per class). Also its size (<= 5 MB).
 #include "marsupial_explorer/semantics/onnx_segmenter.h"
 #include "segmenter_dataset.h"

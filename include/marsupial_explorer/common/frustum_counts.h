@@ -1,5 +1,5 @@
 // Voxels seen from a pose inside a sensor frustum, by state: what the TSDF's frustum query returns
-// and the volumetric gain (paper eq. 6) consumes. A value type.
+// and the volumetric gain (paper eq. 5) consumes. A value type.
 #pragma once
 
 #include <cstddef>

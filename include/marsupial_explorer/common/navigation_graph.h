@@ -27,10 +27,10 @@ struct GraphNode {
   NodeId id;
   Vec3d position = Vec3d::Zero();    //!< [m], in the graph's frame
   double yaw = 0.0;                  //!< [rad]
-  float volumetric_gain = 0.0f;      //!< Φ(n), paper eq. 6
+  float volumetric_gain = 0.0f;      //!< Φ(n), paper eq. 5
   float trav_geometric = kUnknownF;  //!< T^g_avg, NaN = unknown
   float trav_semantic = kUnknownF;   //!< T^s_avg, NaN = unknown
-  float confidence = kUnknownF;      //!< C(n), paper eq. 7
+  float confidence = kUnknownF;      //!< C(n), paper eq. 6
   bool is_frontier = false;
 };
 
@@ -47,7 +47,7 @@ struct NavigationGraph {
   std::vector<GraphEdge> edges;
 };
 
-/// A path through G_C and its confidence Π_C (paper eq. 8).
+/// A path through G_C and its confidence Π_C (paper eq. 7).
 struct CandidatePath {
   std::vector<NodeId> node_ids;
   float confidence = 0.0f;

@@ -17,8 +17,8 @@ namespace me {
 struct EvaluatedPath {
   std::vector<NodeId> node_ids;
   Path3d positions;
-  std::vector<double> node_confidence;  //!< C(n) per node (eq. 7)
-  std::vector<double> node_gain;        //!< Φ(n) per node (eq. 6)
+  std::vector<double> node_confidence;  //!< C(n) per node (eq. 6)
+  std::vector<double> node_gain;        //!< Φ(n) per node (eq. 5)
   std::vector<bool> is_frontier;        //!< Φ(n) > Φ_min per node
   //! per node: the fraction of its footprint's terrain cells with no value. 1: T^g is unknown
   //! (e.g. an unobserved pit floor, or beyond the elevation map), and C comes from the unknown
@@ -39,7 +39,7 @@ struct EvaluatedPath {
   std::size_t overhead_barrier = kNoNode;
   static constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
   double length_m = 0.0;
-  PathConfidence confidence;  //!< Π_C (eq. 8)
+  PathConfidence confidence;  //!< Π_C (eq. 7)
 };
 
 /// The length of p's segment from node k to node k + 1 [m] (0 for the last node).

@@ -1,4 +1,4 @@
-// Φ(n) for graph nodes (paper eq. 6) from the volumetric map's frustum counts, with a cache: a
+// Φ(n) for graph nodes (paper eq. 5) from the volumetric map's frustum counts, with a cache: a
 // node whose frustum region did not change since its last evaluation (same map revision, same
 // quantised pose) reuses its gain. Not thread-safe (owns the cache).
 #pragma once

@@ -1,5 +1,5 @@
 // One planning cycle of the hierarchical graph planner (paper §III-C): G_L → gains and frontiers
-// → Dijkstra → G_PW → Dijkstra → DTW clustering → G_C → node and path confidence (eqs. 7–8) →
+// → Dijkstra → G_PW → Dijkstra → DTW clustering → G_C → node and path confidence (eqs. 6–7) →
 // follow a confident path or declare a deployment zone. Not thread-safe (keeps caches, the
 // sampler and the decision state between cycles).
 #pragma once
@@ -51,7 +51,7 @@ struct HierarchicalPlannerConfig {
   //! candidate paths get intermediate nodes so consecutive footprints are at most this far apart
   //! [m] (default: half the footprint length, so the footprints overlap)
   double eval_spacing_m = 0.5;
-  //! a cluster whose best-scoring path is penalized (eq. 8) is represented by its best-scoring
+  //! a cluster whose best-scoring path is penalized (eq. 7) is represented by its best-scoring
   //! member that is not, if one of its first this many members is (0: the best-scoring path
   //! always represents its cluster). The robot can take that route to the same place.
   int max_members_evaluated = 8;
@@ -117,7 +117,7 @@ class HierarchicalPlanner {
   void evaluatePath(EvaluatedPath* path, const TerrainMap* terrain, const VolumetricMap& volume,
                     IndexedGraph* candidate, const std::vector<std::size_t>& candidate_index);
   /// The G_PW path `path` (root first) as a candidate path in `candidate` (shared G_PW nodes
-  /// mapped through *to_c, intermediate nodes every eval_spacing_m), evaluated (eqs. 7–8).
+  /// mapped through *to_c, intermediate nodes every eval_spacing_m), evaluated (eqs. 6–7).
   struct CandidateBuild {
     IndexedGraph* graph;
     std::unordered_map<std::size_t, std::size_t>* to_c;  //!< G_PW index → candidate index

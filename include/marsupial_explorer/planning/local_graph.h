@@ -25,11 +25,9 @@ struct LocalGraphConfig {
   //! neighbour_radius_m connects to reaches this far [m], >= neighbour_radius_m: past the ring
   //! around the robot that its LiDAR never sees before it has moved (the OS1's 45° on a Husky:
   //! about 1.7 m; world_gen seed 1100: the nearest nodes 1.7 m out, the root without an edge,
-  //! the robot never moved). Only then: longer root edges cut nearer to walls. Off by default
-  //! (= neighbour_radius_m); the shipped ground config sets 2.5 m since the simulator's gate
-  //! keeps only the footprint disc clear (before, gen_open_1000 was stopped by a wall beside the
-  //! Husky in 4 of 5 runs with 2.5 m; docs/planner_tuning.md, "Known limits")
-  double root_neighbour_radius_m = 1.6;
+  //! the robot never moved). Only then: longer root edges cut nearer to walls
+  //! (docs/planner_tuning.md, "Known limits"). = neighbour_radius_m: off
+  double root_neighbour_radius_m = 2.5;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
   double node_height_m = 0.6;       //!< ground: node (body centre) height above the terrain [m]

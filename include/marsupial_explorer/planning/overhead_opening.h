@@ -1,4 +1,4 @@
-// Openings overhead (issue 19, shafts): where the observed air above a ground node rises through
+// Openings overhead (shafts): where the observed air above a ground node rises through
 // the ceiling the ground robot has observed around it, into space it has not observed. Only the
 // aerial robot can explore up there, and the ground robot's level LiDAR view from under the
 // opening never will: the node is a frontier of the aerial robot's, a barrier for the ground

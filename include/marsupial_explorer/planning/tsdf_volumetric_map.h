@@ -1,5 +1,5 @@
 // The planner's volumetric map M^V over a TSDF layer (paper §III-B, §III-C): frustum counts for
-// Φ (eq. 6), T^s_avg of the occupied voxels under a footprint, capsule collision checks, and a
+// Φ (eq. 5), T^s_avg of the occupied voxels under a footprint, capsule collision checks, and a
 // revision counter per coarse region so the gain cache knows which frusta changed. Frustum counts
 // and collision answers are memoised per exact query and dropped only when a block they depend on
 // changes the state (unknown / free / occupied) of one of its voxels — the only thing those answers

@@ -1,4 +1,4 @@
-// Volumetric gain Φ(n) of a graph node from the voxel counts in its sensor frustum (paper eq. 6).
+// Volumetric gain Φ(n) of a graph node from the voxel counts in its sensor frustum (paper eq. 5).
 // Pure, thread-safe.
 #pragma once
 
@@ -15,7 +15,7 @@ struct VolumetricGainConfig {
 };
 
 /// Φ = log((w_u e^û + w_f e^f̂) / (w_o e^ô)) with û, f̂, ô the fractions of unknown, free and
-/// occupied voxels (paper eq. 6). An empty frustum gives û = f̂ = ô = 0.
+/// occupied voxels (paper eq. 5). An empty frustum gives û = f̂ = ô = 0.
 double volumetricGain(const FrustumCounts& counts, const VolumetricGainConfig& config);
 
 inline bool isFrontier(double gain, const VolumetricGainConfig& config) {

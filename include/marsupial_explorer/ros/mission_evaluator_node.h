@@ -1,8 +1,8 @@
-// The mission evaluator (issue 9): MissionEvaluation turns the mission's messages (zones, handoff
-// log, TSDF blocks, graphs, status, poses) into the ROS-free evaluation core (CoverageTracker,
-// MissionMetrics, ReportWriter), for the live node and for replay_eval on a bag alike;
-// MissionEvaluatorNode subscribes, samples the robots' poses in sim time, measures the nodes' CPU
-// time from /proc and writes the report directory on shutdown, on `~write_report` and at
+// The mission evaluator (docs/mission_evaluator.md): MissionEvaluation turns the mission's messages
+// (zones, handoff log, TSDF blocks, graphs, status, poses) into the ROS-free evaluation core
+// (CoverageTracker, MissionMetrics, ReportWriter), for the live node and for replay_eval on a bag
+// alike; MissionEvaluatorNode subscribes, samples the robots' poses in sim time, measures the
+// nodes' CPU time from /proc and writes the report directory on shutdown, on `~write_report` and at
 // `mission_duration_s`. Not thread-safe (one spinner).
 #pragma once
 

@@ -1,4 +1,4 @@
-// mission_sim_node (issue 9, docs/mission_sim_node.md): the closed-loop simulation of a mission in
+// mission_sim_node (docs/mission_sim_node.md): the closed-loop simulation of a mission in
 // a sim World. Simulates the Husky (GroundDriver: follows /ground/planned_path or
 // /ground/way_point, stops where the ground truth says it cannot drive) and the drone
 // (AerialDriver: rides on the Husky until the handoff was accepted — graph_handoff_node publishes

@@ -1,5 +1,6 @@
 // Maps ROS parameters onto core Config structs. A missing required parameter or a wrong type throws
-// ConfigError naming it; parameters in the node's namespace that no one read can be warned about.
+// ConfigError naming it; parameters in the node's namespace that no one read are refused
+// (rejectUnknown, what the nodes do) or warned about.
 // Not thread-safe; use it while constructing a node.
 #pragma once
 
@@ -36,6 +37,9 @@ class ParamReader {
   std::vector<std::string> unknownParameters() const;
   /// Logs one warning per unknown parameter; returns their number.
   std::size_t warnUnknown() const;
+  /// Throws ConfigError naming every unknown parameter (a misspelled key would otherwise leave
+  /// its default silently in force). Call once every parameter has been read.
+  void rejectUnknown() const;
   const ros::NodeHandle& nodeHandle() const { return nh_; }
 
  private:

@@ -1,4 +1,4 @@
-// Procedural world generator (issue 19): from a seed and a family, a world file in the format of
+// Procedural world generator: from a seed and a family, a world file in the format of
 // docs/worlds.md whose ground truth (Reachability of the Husky from the start) agrees with what
 // the family means: a barrier family has its deployment boundary at the barrier and aerial space
 // beyond it, an open world has no deployment boundary, and every checkpoint's ground_reachable is
@@ -51,7 +51,7 @@ struct WorldGeneratorConfig {
   //! Smaller regions beyond the reach (a boulder's top) are not barriers [m³], >= 0.
   double min_region_m3 = 2.0;
   //! A barrier family needs at least this much aerial space beyond its barrier [m³], >= 0
-  //! (issue 19's targets count barriers with 50 m³ beyond).
+  //! (the world bench's targets count barriers with 50 m³ beyond: docs/world_bench.md).
   double min_beyond_m3 = 50.0;
   //! Every deployment-boundary point lies within this of the family's barrier [m], > 0.
   double barrier_tolerance_m = 3.0;
