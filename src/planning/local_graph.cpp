@@ -136,14 +136,11 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   root.id = NodeId((*next_id)++);
   root.position = robot.position;
   root.yaw = robot.yaw;
-  // The floor under the robot not observed: the ring its LiDAR never sees, before it has moved.
-  bool blind_ring = false;
   if (config_.mode == PlannerMode::kGround) {
     // The root sits at node height above the terrain under the robot, like every other node.
     const auto ground = terrain->groundHeight(robot.position.x(), robot.position.y(),
                                               robot.position.z() + config_.node_height_m);
     if (ground) root.position.z() = *ground + config_.node_height_m;
-    blind_ring = !ground;
   }
   g.addNode(root);
 
@@ -206,13 +203,21 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
       root_edges += i == 0 || j == 0;
     }
   }
-  // A root on unobserved floor that nothing within the usual radius connects to (before the
-  // robot has moved, no node stands on the floor its LiDAR has not seen around it) reaches
-  // further. Not elsewhere: a longer root edge cuts nearer to a wall beside the robot.
-  if (blind_ring && root_edges == 0 &&
-      config_.root_neighbour_radius_m > config_.neighbour_radius_m) {
-    for (std::size_t j : search(positions[0], config_.root_neighbour_radius_m)) {
-      if (j == 0 || (positions[j] - positions[0]).norm() <= config_.neighbour_radius_m) continue;
+  // A root that none of its nearest max_neighbours joins (before the robot has moved, no node
+  // stands on the floor its LiDAR has not seen around it; beside a wall, the nearest nodes' edges
+  // may all graze it) tries every node within root_neighbour_radius_m, nearest first: without
+  // an edge the robot cannot move at all. Otherwise the root keeps the usual edges (a longer one
+  // cuts nearer to a wall beside the robot).
+  if (config_.mode == PlannerMode::kGround && root_edges == 0) {
+    const std::vector<std::size_t> near =
+        config_.brute_force_neighbours
+            ? bruteForceRadiusSearch(positions, positions[0], config_.root_neighbour_radius_m,
+                                     positions.size())
+            : index.radiusSearch(positions[0], config_.root_neighbour_radius_m, positions.size());
+    for (std::size_t j : near) {
+      if (j == 0) continue;
+      const std::uint64_t pair = static_cast<std::uint64_t>(j);  // (0, j)
+      if (tried.count(pair)) continue;
       if (rootEdgeAllowed(positions[0], positions[j], terrain, volume)) {
         g.addEdge(0, j, edgeWeight(positions[0], positions[j], terrain));
       }

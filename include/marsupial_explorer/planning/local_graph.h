@@ -21,12 +21,12 @@ struct LocalGraphConfig {
   int attempts_per_node = 6;        //!< sampling attempts = this · max_nodes
   double min_node_spacing_m = 0.4;  //!< closer samples are rejected [m]
   double neighbour_radius_m = 1.6;  //!< kd-tree radius for edges [m]
-  //! ground: a root on floor the terrain map has not observed that no node within
-  //! neighbour_radius_m connects to reaches this far [m], >= neighbour_radius_m: past the ring
-  //! around the robot that its LiDAR never sees before it has moved (the OS1's 45° on a Husky:
-  //! about 1.7 m; world_gen seed 1100: the nearest nodes 1.7 m out, the root without an edge,
-  //! the robot never moved). Only then: longer root edges cut nearer to walls
-  //! (docs/planner_tuning.md, "Known limits"). = neighbour_radius_m: off
+  //! ground: a root that none of its nearest max_neighbours joins tries every node within this
+  //! radius, nearest first [m], >= neighbour_radius_m: past the ring around the robot that its
+  //! LiDAR never sees before it has moved (the OS1's 45° on a Husky: about 1.7 m; world_gen seed
+  //! 1100: the nearest nodes 1.7 m out, the robot never moved), and past nodes whose edges graze
+  //! a wall beside it. Only then: longer root edges cut nearer to walls (docs/planner_tuning.md,
+  //! "Known limits"). = neighbour_radius_m: every node within the usual radius, no further
   double root_neighbour_radius_m = 2.5;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
