@@ -10,13 +10,11 @@ namespace me {
 namespace {
 
 constexpr int kL = ReachabilityMap::kMaxLevels;
-constexpr const int* kDx = kNeighbourDx;
-constexpr const int* kDy = kNeighbourDy;
 
 struct Floors {
   std::vector<float> z, top;
   std::vector<std::uint8_t> local_ok;  // the robot may touch this floor
-  std::vector<std::uint8_t> hazard;    // bit d: neighbour d (kDx, kDy) is a step or a wall
+  std::vector<std::uint8_t> hazard;    // bit d: neighbour d (kNeighbourDx/Dy) is a step or a wall
 };
 
 }  // namespace
@@ -126,7 +124,8 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
         const std::size_t k = m.index(ix, iy, l);
         if (std::isnan(m.level_z[k])) break;
         for (int d = 0; d < 8; ++d) {
-          if (m.nearestLevel(ix + kDx[d], iy + kDy[d], m.level_z[k], c.max_step_m) < 0) {
+          if (m.nearestLevel(ix + kNeighbourDx[d], iy + kNeighbourDy[d], m.level_z[k],
+                             c.max_step_m) < 0) {
             f.hazard[k] |= static_cast<std::uint8_t>(1u << d);
           }
         }
@@ -177,9 +176,10 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
     int ix, iy;
     cellOf(k, &ix, &iy);
     for (int d = 0; d < 8; ++d) {
-      const int nl = m.nearestLevel(ix + kDx[d], iy + kDy[d], m.level_z[k], c.max_step_m);
+      const int nl =
+          m.nearestLevel(ix + kNeighbourDx[d], iy + kNeighbourDy[d], m.level_z[k], c.max_step_m);
       if (nl < 0) continue;
-      const std::size_t nk = m.index(ix + kDx[d], iy + kDy[d], nl);
+      const std::size_t nk = m.index(ix + kNeighbourDx[d], iy + kNeighbourDy[d], nl);
       if (m.state[nk] != ReachabilityMap::State::kUnreached) continue;
       m.state[nk] = ReachabilityMap::State::kReachable;
       queue.push_back(nk);
@@ -204,7 +204,7 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
     int ix, iy;
     cellOf(k, &ix, &iy);
     for (int d = 0; d < 4; ++d) {
-      const int jx = ix + kDx[d], jy = iy + kDy[d];
+      const int jx = ix + kNeighbourDx[d], jy = iy + kNeighbourDy[d];
       if (!m.grid.contains(jx, jy)) continue;
       for (int l = 0; l < kL; ++l) {
         const std::size_t nk = m.index(jx, jy, l);
