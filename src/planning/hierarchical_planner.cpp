@@ -399,9 +399,23 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   r.timing.gains_s = secondsSince(gain_timer);
 
   const ScopedTimer dijkstra_timer(nullptr);
-  const ShortestPathTree tree = shortestPaths(r.local.graph, 0);
-  for (std::size_t i = 1; i < r.local.nodes.size(); ++i) {
-    if (r.local.nodes[i].is_frontier && tree.reachable(i)) frontiers.push_back(i);
+  ShortestPathTree tree = shortestPaths(r.local.graph, 0);
+  const auto reachableFrontiers = [&] {
+    frontiers.clear();
+    for (std::size_t i = 1; i < r.local.nodes.size(); ++i) {
+      if (r.local.nodes[i].is_frontier && tree.reachable(i)) frontiers.push_back(i);
+    }
+  };
+  reachableFrontiers();
+  // A root whose edges lead to no frontier while G_L has some reaches further: its nearest nodes
+  // may all lie on one side (a tunnel's closed end behind the robot at the start) and the way on
+  // past the ring of floor its LiDAR has not seen (held-out world 2037: 15 s without a move).
+  if (frontiers.empty() && config_.mode == PlannerMode::kGround &&
+      std::any_of(r.local.nodes.begin(), r.local.nodes.end(),
+                  [](const GraphNode& n) { return n.is_frontier; }) &&
+      local_builder_.reachFurtherFromRoot(&r.local, terrain, volume) > 0) {
+    tree = shortestPaths(r.local.graph, 0);
+    reachableFrontiers();
   }
   r.frontier_count = frontiers.size();
   std::stable_sort(frontiers.begin(), frontiers.end(), [&](std::size_t a, std::size_t b) {

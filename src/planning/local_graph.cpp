@@ -205,25 +205,36 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   }
   // A root that none of its nearest max_neighbours joins (before the robot has moved, no node
   // stands on the floor its LiDAR has not seen around it; beside a wall, the nearest nodes' edges
-  // may all graze it) tries every node within root_neighbour_radius_m, nearest first: without
-  // an edge the robot cannot move at all. Otherwise the root keeps the usual edges (a longer one
-  // cuts nearer to a wall beside the robot).
-  if (config_.mode == PlannerMode::kGround && root_edges == 0) {
-    const std::vector<std::size_t> near =
-        config_.brute_force_neighbours
-            ? bruteForceRadiusSearch(positions, positions[0], config_.root_neighbour_radius_m,
-                                     positions.size())
-            : index.radiusSearch(positions[0], config_.root_neighbour_radius_m, positions.size());
-    for (std::size_t j : near) {
-      if (j == 0) continue;
-      const std::uint64_t pair = static_cast<std::uint64_t>(j);  // (0, j)
-      if (tried.count(pair)) continue;
-      if (rootEdgeAllowed(positions[0], positions[j], terrain, volume)) {
-        g.addEdge(0, j, edgeWeight(positions[0], positions[j], terrain));
-      }
-    }
-  }
+  // may all graze it) reaches further: without an edge the robot cannot move at all. Otherwise
+  // the root keeps the usual edges (a longer one cuts nearer to a wall beside the robot).
+  if (root_edges == 0) reachFurtherFromRoot(&g, terrain, volume);
   return g;
+}
+
+std::size_t LocalGraphBuilder::reachFurtherFromRoot(IndexedGraph* g, const TerrainMap* terrain,
+                                                    const VolumetricMap& volume) const {
+  if (config_.mode != PlannerMode::kGround || g->nodes.empty()) return 0;
+  std::unordered_set<std::size_t> joined;
+  for (const WeightedGraph::Edge& e : g->graph.edges()) {
+    if (e.a == 0) joined.insert(e.b);
+    if (e.b == 0) joined.insert(e.a);
+  }
+  const Vec3d root = g->nodes[0].position;
+  std::vector<std::pair<double, std::size_t>> near;
+  const double r2 = config_.root_neighbour_radius_m * config_.root_neighbour_radius_m;
+  for (std::size_t j = 1; j < g->nodes.size(); ++j) {
+    const double d2 = (g->nodes[j].position - root).squaredNorm();
+    if (d2 <= r2 && joined.count(j) == 0) near.emplace_back(d2, j);
+  }
+  std::sort(near.begin(), near.end());
+  std::size_t added = 0;
+  for (const auto& [d2, j] : near) {
+    const Vec3d& b = g->nodes[j].position;
+    if (!rootEdgeAllowed(root, b, terrain, volume)) continue;
+    g->addEdge(0, j, edgeWeight(root, b, terrain));
+    ++added;
+  }
+  return added;
 }
 
 }  // namespace me

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <iostream>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -211,6 +212,51 @@ TEST(HierarchicalPlanner, EdgesKeepTheFloorClearanceFromARockTheCapsulePasses) {
       EXPECT_GT(brushing(r.local, 0.5), 10);
     }
   }
+}
+
+// A root whose edges lead one way only reaches further: every node within
+// root_neighbour_radius_m that it is not joined to and whose edge is free, nearest first; not a
+// node it is joined to, beyond the reach, or behind a wall.
+TEST(LocalGraphBuilder, TheRootReachesFurtherToNodesItIsNotJoinedTo) {
+  CorridorWorld w;
+  w.corridors = {Box2{-3, 10, -1.5, 1.5}, Box2{1.5, 2.5, 1.5, 4.0}};  // a side passage at x = 2
+  LocalGraphConfig c;                                                 // root_neighbour_radius_m 2.5
+  LocalGraphBuilder builder(c);
+  IndexedGraph g;
+  const auto node = [&](double x, double y) {
+    GraphNode n;
+    n.id = NodeId(g.nodes.size() + 1);
+    n.position = Vec3d(x, y, c.node_height_m);
+    return g.addNode(n);
+  };
+  const std::size_t root = node(0.0, 0.0);
+  const std::size_t behind = node(-1.2, 0.5);
+  node(-1.2, -0.5);                                 // behind too, joined to the first only
+  const std::size_t ahead = node(2.0, 0.0);         // 2.0 m: past the usual 1.6 m
+  const std::size_t ahead_left = node(2.2, 0.8);    // 2.34 m
+  const std::size_t far = node(2.6, 0.0);           // beyond the reach
+  const std::size_t behind_wall = node(-0.5, 2.2);  // 2.26 m, the corridor's wall between
+  const std::size_t up_passage = node(2.0, 1.9);    // 2.76 m: beyond the reach
+  g.addEdge(root, behind);
+  g.addEdge(behind, 2);
+  ASSERT_EQ(g.graph.edgeCount(), 2u);
+  const std::size_t added = builder.reachFurtherFromRoot(&g, &w, w);
+  EXPECT_EQ(added, 3u);  // (-1.2, -0.5), ahead, ahead_left
+  std::vector<std::size_t> joined;
+  for (const auto& e : g.graph.edges()) {
+    if (e.a == root) joined.push_back(e.b);
+    if (e.b == root) joined.push_back(e.a);
+  }
+  std::sort(joined.begin(), joined.end());
+  EXPECT_EQ(joined, (std::vector<std::size_t>{behind, 2, ahead, ahead_left}));
+  for (const std::size_t n : {far, behind_wall, up_passage}) {
+    EXPECT_EQ(std::count(joined.begin(), joined.end(), n), 0) << "node " << n;
+  }
+  EXPECT_EQ(builder.reachFurtherFromRoot(&g, &w, w), 0u);  // nothing left to join
+  LocalGraphConfig aerial = c;
+  aerial.mode = PlannerMode::kAerial;
+  IndexedGraph g2 = g;
+  EXPECT_EQ(LocalGraphBuilder(aerial).reachFurtherFromRoot(&g2, &w, w), 0u);  // ground only
 }
 
 // The floor's end along a path into stairs_gallery's pit branch, on the mission's 0.04 m grid:

@@ -21,12 +21,13 @@ struct LocalGraphConfig {
   int attempts_per_node = 6;        //!< sampling attempts = this · max_nodes
   double min_node_spacing_m = 0.4;  //!< closer samples are rejected [m]
   double neighbour_radius_m = 1.6;  //!< kd-tree radius for edges [m]
-  //! ground: a root that none of its nearest max_neighbours joins tries every node within this
-  //! radius, nearest first [m], >= neighbour_radius_m: past the ring around the robot that its
-  //! LiDAR never sees before it has moved (the OS1's 45° on a Husky: about 1.7 m; world_gen seed
-  //! 1100: the nearest nodes 1.7 m out, the robot never moved), and past nodes whose edges graze
-  //! a wall beside it. Only then: longer root edges cut nearer to walls (docs/planner_tuning.md,
-  //! "Known limits"). = neighbour_radius_m: every node within the usual radius, no further
+  //! ground: a root that none of its nearest max_neighbours joins, or whose edges lead to no
+  //! frontier, tries every node within this radius (reachFurtherFromRoot) [m],
+  //! >= neighbour_radius_m: past the ring around the robot that its LiDAR never sees before it
+  //! has moved (the OS1's 45° on a Husky: about 1.7 m; world_gen seed 1100: the nearest nodes
+  //! 1.7 m out, the robot never moved), and past nodes whose edges graze a wall beside it. Only
+  //! then: longer root edges cut nearer to walls (docs/planner_tuning.md, "Known limits").
+  //! = neighbour_radius_m: every node within the usual radius, no further
   double root_neighbour_radius_m = 2.5;
   int max_neighbours = 10;          //!< per node
   double collision_radius_m = 0.3;  //!< body sphere / capsule radius against the map [m]
@@ -63,6 +64,13 @@ class LocalGraphBuilder {
   IndexedGraph build(const PlanarPose& robot, const TerrainMap* terrain,
                      const VolumetricMap& volume, std::uint64_t* next_id);
   const LocalGraphConfig& config() const { return config_; }
+  /// Ground mode: joins the root (node 0) of `g` to every node within root_neighbour_radius_m
+  /// that it is not joined to yet and that rootEdgeAllowed admits, nearest first. Returns the
+  /// number of edges added (0 in aerial mode). build() calls it for a root with no edge; the
+  /// planner for a root whose edges lead to no frontier (the nearest nodes all on one side of
+  /// the robot, the way on past the ring its LiDAR has not seen).
+  std::size_t reachFurtherFromRoot(IndexedGraph* g, const TerrainMap* terrain,
+                                   const VolumetricMap& volume) const;
   /// The edge rule of G_L (collision-free capsule; ground: not steeper than max_edge_slope_rad
   /// and clear at the floor of `terrain`, which may be null in aerial mode).
   bool edgeAllowed(const Vec3d& a, const Vec3d& b, const TerrainMap* terrain,
