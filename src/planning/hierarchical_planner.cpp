@@ -408,8 +408,8 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
   };
   reachableFrontiers();
   // A root whose edges lead to no frontier while G_L has some reaches further: its nearest nodes
-  // may all lie on one side (a tunnel's closed end behind the robot at the start) and the way on
-  // past the ring of floor its LiDAR has not seen (held-out world 2037: 15 s without a move).
+  // may all lie on one side (a tunnel's closed end behind the robot at the start), the way on
+  // past the ring of floor its LiDAR has not seen.
   if (frontiers.empty() && config_.mode == PlannerMode::kGround &&
       std::any_of(r.local.nodes.begin(), r.local.nodes.end(),
                   [](const GraphNode& n) { return n.is_frontier; }) &&

@@ -219,19 +219,17 @@ std::size_t LocalGraphBuilder::reachFurtherFromRoot(IndexedGraph* g, const Terra
     if (e.a == 0) joined.insert(e.b);
     if (e.b == 0) joined.insert(e.a);
   }
-  const Vec3d root = g->nodes[0].position;
-  std::vector<std::pair<double, std::size_t>> near;
-  const double r2 = config_.root_neighbour_radius_m * config_.root_neighbour_radius_m;
-  for (std::size_t j = 1; j < g->nodes.size(); ++j) {
-    const double d2 = (g->nodes[j].position - root).squaredNorm();
-    if (d2 <= r2 && joined.count(j) == 0) near.emplace_back(d2, j);
-  }
-  std::sort(near.begin(), near.end());
+  std::vector<Vec3d> positions;
+  positions.reserve(g->nodes.size());
+  for (const GraphNode& n : g->nodes) positions.push_back(n.position);
+  const Vec3d& root = positions[0];
   std::size_t added = 0;
-  for (const auto& [d2, j] : near) {
-    const Vec3d& b = g->nodes[j].position;
-    if (!rootEdgeAllowed(root, b, terrain, volume)) continue;
-    g->addEdge(0, j, edgeWeight(root, b, terrain));
+  for (std::size_t j :
+       bruteForceRadiusSearch(positions, root, config_.root_neighbour_radius_m, positions.size())) {
+    if (j == 0 || joined.count(j) > 0 || !rootEdgeAllowed(root, positions[j], terrain, volume)) {
+      continue;
+    }
+    g->addEdge(0, j, edgeWeight(root, positions[j], terrain));
     ++added;
   }
   return added;

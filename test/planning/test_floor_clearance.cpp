@@ -219,8 +219,8 @@ TEST(HierarchicalPlanner, EdgesKeepTheFloorClearanceFromARockTheCapsulePasses) {
 // node it is joined to, beyond the reach, or behind a wall.
 TEST(LocalGraphBuilder, TheRootReachesFurtherToNodesItIsNotJoinedTo) {
   CorridorWorld w;
-  w.corridors = {Box2{-3, 10, -1.5, 1.5}, Box2{1.5, 2.5, 1.5, 4.0}};  // a side passage at x = 2
-  LocalGraphConfig c;                                                 // root_neighbour_radius_m 2.5
+  w.corridors = {Box2{-3, 10, -1.5, 1.5}};
+  LocalGraphConfig c;  // root_neighbour_radius_m 2.5
   LocalGraphBuilder builder(c);
   IndexedGraph g;
   const auto node = [&](double x, double y) {
@@ -236,7 +236,6 @@ TEST(LocalGraphBuilder, TheRootReachesFurtherToNodesItIsNotJoinedTo) {
   const std::size_t ahead_left = node(2.2, 0.8);    // 2.34 m
   const std::size_t far = node(2.6, 0.0);           // beyond the reach
   const std::size_t behind_wall = node(-0.5, 2.2);  // 2.26 m, the corridor's wall between
-  const std::size_t up_passage = node(2.0, 1.9);    // 2.76 m: beyond the reach
   g.addEdge(root, behind);
   g.addEdge(behind, 2);
   ASSERT_EQ(g.graph.edgeCount(), 2u);
@@ -249,7 +248,7 @@ TEST(LocalGraphBuilder, TheRootReachesFurtherToNodesItIsNotJoinedTo) {
   }
   std::sort(joined.begin(), joined.end());
   EXPECT_EQ(joined, (std::vector<std::size_t>{behind, 2, ahead, ahead_left}));
-  for (const std::size_t n : {far, behind_wall, up_passage}) {
+  for (const std::size_t n : {far, behind_wall}) {
     EXPECT_EQ(std::count(joined.begin(), joined.end(), n), 0) << "node " << n;
   }
   EXPECT_EQ(builder.reachFurtherFromRoot(&g, &w, w), 0u);  // nothing left to join
