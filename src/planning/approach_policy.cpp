@@ -16,9 +16,10 @@ bool barrierObserved(const EvaluatedPath& p, std::size_t barrier) {
   return false;  // the floor ends on unobserved floor
 }
 
-bool mustApproach(const EvaluatedPath& p, std::size_t barrier, std::size_t zone,
+bool mustApproach(const EvaluatedPath& p, std::size_t barrier, const ZonePlacementConfig& zone,
                   const ApproachPolicyConfig& config) {
-  return config.unobserved && !barrierObserved(p, barrier) && lengthTo(p, zone) >= config.min_m;
+  return config.unobserved && !barrierObserved(p, barrier) &&
+         lengthTo(p, nearestDrivableBeforeBarrier(p, barrier, zone)) >= config.min_m;
 }
 
 std::optional<std::size_t> approachEnd(const EvaluatedPath& p, const ApproachPolicyConfig& config,
@@ -26,9 +27,8 @@ std::optional<std::size_t> approachEnd(const EvaluatedPath& p, const ApproachPol
   if (!p.confidence.penalized || p.confidence.first_critical >= p.node_ids.size()) {
     return std::nullopt;
   }
-  const std::size_t end = lastMappedBeforeBarrier(p, p.confidence.first_critical, zone);
-  if (!mustApproach(p, p.confidence.first_critical, end, config)) return std::nullopt;
-  return end;
+  if (!mustApproach(p, p.confidence.first_critical, zone, config)) return std::nullopt;
+  return nearestDrivableBeforeBarrier(p, p.confidence.first_critical, zone);
 }
 
 bool noNearerLook(const EvaluatedPath& p, std::size_t end, const ApproachPolicyConfig& config) {

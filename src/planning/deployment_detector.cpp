@@ -166,7 +166,7 @@ bool DeploymentDetector::tryDeploy(const std::vector<EvaluatedPath>& paths,
     // e.g. a wall's column seen at a distance across a wide junction (a false zone). The robot
     // approaches it to look (approachCandidate, or a confident path's drivable part), unless it
     // is as near as it can get.
-    if (mustApproach(p, critical, zone, config_.approach)) continue;
+    if (mustApproach(p, critical, config_.zone, config_.approach)) continue;
     const double gain = maxFrontierGain(p, critical);
     if (!(gain >= config_.phi_deploy)) continue;
     // Ranked as the explore utility ranks paths: the nearer of two barriers worth it wins (the

@@ -22,19 +22,33 @@ bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown) {
   return unknown < 1.0 && unknown <= max_unknown;
 }
 
-std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
-                                    const ZonePlacementConfig& config) {
+namespace {
+// The last node before `barrier` with config.setback_m of path before it, within p's drivable
+// length and, if `mapped`, on mapped terrain; else the root.
+std::size_t lastBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
+                              const ZonePlacementConfig& config, bool mapped) {
   if (barrier == 0) return 0;
   std::size_t zone = barrier - 1;
   double before = segmentLength(p, zone);  // path from the zone node to the barrier
   double to_zone = lengthTo(p, zone);
-  while (zone > 0 && (!mappedEnough(p, zone, config.max_unknown) || before < config.setback_m ||
-                      !(to_zone <= p.drivable_m))) {
+  while (zone > 0 && ((mapped && !mappedEnough(p, zone, config.max_unknown)) ||
+                      before < config.setback_m || !(to_zone <= p.drivable_m))) {
     --zone;
     before += segmentLength(p, zone);
     to_zone -= segmentLength(p, zone);
   }
   return zone;
+}
+}  // namespace
+
+std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
+                                    const ZonePlacementConfig& config) {
+  return lastBeforeBarrier(p, barrier, config, true);
+}
+
+std::size_t nearestDrivableBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
+                                         const ZonePlacementConfig& config) {
+  return lastBeforeBarrier(p, barrier, config, false);
 }
 
 }  // namespace me

@@ -107,8 +107,15 @@ TEST_F(DetectorTest, AnUnobservedBarrierIsApproachedNotDeployedAt) {
   EXPECT_EQ(r.path_index, 0u);
   EXPECT_EQ(r.barrier_index, 3u);
   EXPECT_EQ(r.follow_end, 4u);
-  // Nothing mapped but the root: the robot cannot get nearer, so the barrier counts as seen.
+  // Nothing mapped but the root, yet the floor rule lets the robot drive on (a start, the nodes
+  // in the LiDAR's blind ring): it can get nearer, and approaches.
   paths[0].terrain_unknown_fraction = {0.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  r = d.decideOnce(paths);
+  ASSERT_EQ(r.decision, Decision::kExplore) << r.reason;
+  EXPECT_TRUE(r.approach);
+  EXPECT_EQ(r.follow_end, 4u);
+  // The floor rule stops it at the root: it cannot get nearer, so the barrier counts as seen.
+  paths[0].drivable_m = 0.5;
   r = d.decideOnce(paths);
   ASSERT_EQ(r.decision, Decision::kDeploy) << r.reason;
   EXPECT_EQ(r.path_index, 0u);

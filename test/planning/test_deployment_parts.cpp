@@ -171,29 +171,59 @@ TEST(ApproachPolicy, ABarrierIsObservedWhereItsTerrainOrTheFloorsEndIs) {
   EXPECT_FALSE(barrierObserved(q, 3));
 }
 
-// Barrier node 4 unmapped; nodes 1 m apart: its zone (node 3) is 3 m along.
+// Barrier node 4 unmapped; nodes 1 m apart: the nearest node before it the robot may drive to
+// (node 3 with no setback) is 3 m along.
 TEST(ApproachPolicy, AnUnobservedBarrierIsApproachedWhileTheRobotCanGetNearer) {
   EvaluatedPath p = penalizedAt(straightPath(6, 1.0), 4);
   p.terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
+  ZonePlacementConfig zone;
+  zone.setback_m = 0.0;
   ApproachPolicyConfig c;
   EXPECT_TRUE(c.unobserved);  // the defaults
   EXPECT_EQ(c.min_m, 1.0);
-  EXPECT_TRUE(mustApproach(p, 4, 3, c));
-  EXPECT_TRUE(mustApproach(p, 4, 1, c));   // 1 m along: exactly min_m
-  EXPECT_FALSE(mustApproach(p, 4, 0, c));  // the robot is as near as it gets
+  EXPECT_TRUE(mustApproach(p, 4, zone, c));
+  p.drivable_m = 1.0;
+  EXPECT_TRUE(mustApproach(p, 4, zone, c));  // to node 1, 1 m along: exactly min_m
+  p.drivable_m = 0.5;
+  EXPECT_FALSE(mustApproach(p, 4, zone, c));  // only the root: as near as it gets
+  p.drivable_m = std::numeric_limits<double>::infinity();
+  zone.setback_m = 3.5;
+  EXPECT_FALSE(mustApproach(p, 4, zone, c));  // the setback leaves only the root
+  zone.setback_m = 0.0;
   c.min_m = 3.0;
-  EXPECT_TRUE(mustApproach(p, 4, 3, c));
+  EXPECT_TRUE(mustApproach(p, 4, zone, c));
   c.min_m = 3.5;
-  EXPECT_FALSE(mustApproach(p, 4, 3, c));
+  EXPECT_FALSE(mustApproach(p, 4, zone, c));
   c = ApproachPolicyConfig{};
   c.unobserved = false;  // off: deploy at once
-  EXPECT_FALSE(mustApproach(p, 4, 3, c));
+  EXPECT_FALSE(mustApproach(p, 4, zone, c));
   // Observed: nothing to look at.
   p.terrain_unknown_fraction[4] = 0.5;
-  EXPECT_FALSE(mustApproach(p, 4, 3, ApproachPolicyConfig{}));
+  EXPECT_FALSE(mustApproach(p, 4, zone, ApproachPolicyConfig{}));
 }
 
-TEST(ApproachPolicy, TheApproachEndsAtTheZoneBeforeTheBarrier) {
+// At a start the nodes around the robot stand in its LiDAR's blind ring: their cells are
+// unmapped, so no zone stands before the barrier but the root, yet the floor rule lets the
+// robot drive there (it skips the unseen floor under and around a robot that has not moved).
+// The robot can get nearer: it approaches, to the nearest drivable node, and does not deploy.
+TEST(ApproachPolicy, UnmappedNodesTheFloorRuleAllowsAreANearerLook) {
+  EvaluatedPath p = penalizedAt(straightPath(6, 1.0), 4);
+  p.terrain_unknown_fraction = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  ZonePlacementConfig zone;
+  zone.setback_m = 0.5;
+  EXPECT_EQ(lastMappedBeforeBarrier(p, 4, zone), 0u);
+  EXPECT_EQ(nearestDrivableBeforeBarrier(p, 4, zone), 3u);
+  const ApproachPolicyConfig c;
+  EXPECT_TRUE(mustApproach(p, 4, zone, c));
+  ASSERT_TRUE(approachEnd(p, c, zone).has_value());
+  EXPECT_EQ(*approachEnd(p, c, zone), 3u);
+  // Where the floor rule stops the robot at the root, it deploys (as near as it gets).
+  p.drivable_m = 0.5;
+  EXPECT_EQ(nearestDrivableBeforeBarrier(p, 4, zone), 0u);
+  EXPECT_FALSE(mustApproach(p, 4, zone, c));
+}
+
+TEST(ApproachPolicy, TheApproachEndsAtTheNearestDrivableNodeBeforeTheBarrier) {
   EvaluatedPath p = straightPath(6, 1.0);
   p.terrain_unknown_fraction = {0.0, 0.0, 0.0, 0.0, 1.0, 1.0};
   ZonePlacementConfig zone;

@@ -33,16 +33,19 @@ struct ApproachPolicyConfig {
 /// an observed drop or rise, or it is an opening overhead (observed in the volumetric map).
 bool barrierObserved(const EvaluatedPath& p, std::size_t barrier);
 
-/// p's barrier node (`barrier`) is unobserved and the robot can get nearer (its zone, the last
-/// mapped node before it, is at least config.min_m along p): approach it, do not deploy. Always
-/// false with config.unobserved off.
-bool mustApproach(const EvaluatedPath& p, std::size_t barrier, std::size_t zone,
+/// p's barrier node (`barrier`) is unobserved and the robot can get nearer: the nearest node
+/// before it that the robot may drive to (nearestDrivableBeforeBarrier with `zone`) is at least
+/// config.min_m along p. Then it approaches, it does not deploy. Asked of the drivable part, not
+/// of the zone (the last mapped node): at a start the nodes in the LiDAR's blind ring are
+/// unmapped, and a zone walked back to the root read "as near as it can get" (held-out 2055).
+/// Always false with config.unobserved off.
+bool mustApproach(const EvaluatedPath& p, std::size_t barrier, const ZonePlacementConfig& zone,
                   const ApproachPolicyConfig& config);
 
 /// The approach along p: p is penalized, and its first critical node is a barrier the robot must
-/// approach (mustApproach); the index of the approach's last node (the zone before that node,
-/// lastMappedBeforeBarrier with `zone`), else none. Whether the frontiers beyond are worth it is
-/// the deploy decision's (phi_deploy).
+/// approach (mustApproach); the index of the approach's last node (the nearest drivable node
+/// before that node, nearestDrivableBeforeBarrier with `zone`), else none. Whether the
+/// frontiers beyond are worth it is the deploy decision's (phi_deploy).
 std::optional<std::size_t> approachEnd(const EvaluatedPath& p, const ApproachPolicyConfig& config,
                                        const ZonePlacementConfig& zone);
 

@@ -38,4 +38,12 @@ bool mappedEnough(const EvaluatedPath& p, std::size_t k, double max_unknown);
 std::size_t lastMappedBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
                                     const ZonePlacementConfig& config);
 
+/// How near to `barrier` the robot can drive along p: the last node before it that is at least
+/// config.setback_m of path before it and within p's drivable length, mapped or not, else the
+/// root. The floor rule decides what may be driven; a node it allows whose own cells are
+/// unmapped (the LiDAR's blind ring around a robot that has not moved yet) is still a nearer
+/// look, though not a zone.
+std::size_t nearestDrivableBeforeBarrier(const EvaluatedPath& p, std::size_t barrier,
+                                         const ZonePlacementConfig& config);
+
 }  // namespace me
