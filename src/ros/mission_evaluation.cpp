@@ -92,21 +92,6 @@ void MissionEvaluation::onAerialDeploymentZone(const marsupial_explorer::Deploym
   }
 }
 
-void MissionEvaluation::onHandoffLog(const diagnostic_msgs::DiagnosticArray& log) {
-  for (const auto& s : log.status) {
-    HandoffRecord r;
-    r.t_s = stampOrNow(log.header.stamp);
-    r.id = std::strtoull(valueOf(s, "id").c_str(), nullptr, 10);
-    r.outcome = valueOf(s, "outcome");
-    r.payload_bytes = numberOf(valueOf(s, "payload_bytes"));
-    r.map_bytes = numberOf(valueOf(s, "map_bytes"));
-    if (!(r.map_bytes > 0.0)) r.map_bytes = kNoValue;
-    r.message = s.message;
-    metrics_->addHandoff(r);
-  }
-}
-
-#ifdef ME_HAVE_HANDOFF_LOG_MSG
 void MissionEvaluation::onHandoffLog(const marsupial_explorer::HandoffLog& log) {
   using marsupial_explorer::HandoffLog;
   HandoffRecord r;
@@ -133,7 +118,6 @@ void MissionEvaluation::onHandoffLog(const marsupial_explorer::HandoffLog& log) 
   r.message = log.side + ": " + log.reason;
   metrics_->addHandoff(r);
 }
-#endif
 
 void MissionEvaluation::onTsdfBlocks(const marsupial_explorer::VoxelBlockArray& msg) {
   if (msg.full_map) {

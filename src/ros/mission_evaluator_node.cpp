@@ -3,10 +3,10 @@
 #include "marsupial_explorer/ros/mission_evaluator_node.h"
 
 #include "marsupial_explorer/ros/diagnostics.h"
+#include "marsupial_explorer/ros/mission_messages.h"
+#include "marsupial_explorer/ros/node_cpu.h"
 #include "marsupial_explorer/ros/param_reader.h"
 #include "marsupial_explorer/sim/robot_model.h"
-
-#include "marsupial_explorer/ros/node_cpu.h"
 
 #include <tf2_eigen/tf2_eigen.h>
 
@@ -90,58 +90,26 @@ MissionEvaluatorNode::MissionEvaluatorNode(ros::NodeHandle& nh, ros::NodeHandle&
       eval_->metrics().barrier().size(), report_dir_.c_str());
 
   const std::string map_frame = c.map_frame;
-  auto inMap = [this, map_frame](const std::string& frame, const ros::Time& stamp) {
-    if (frame.empty() || frame == map_frame) return std::optional<Transform>(Transform::Identity());
-    return lookup(frame, stamp);
-  };
-  subs_.push_back(nh.subscribe<marsupial_explorer::DeploymentZone>(
-      topics_.ground_zone, 10,
-      [this, inMap](const marsupial_explorer::DeploymentZone::ConstPtr& z) {
-        const auto T = inMap(z->header.frame_id, z->header.stamp);
-        if (!T) {
-          eval_->metrics().note("a deployment zone in an unknown frame was dropped");
-          return;
+  reader_ = std::make_unique<MissionMessageReader>(
+      eval_.get(), topics_, [this, map_frame](const std::string& frame, const ros::Time& stamp) {
+        if (frame.empty() || frame == map_frame) {
+          return std::optional<Transform>(Transform::Identity());
         }
-        eval_->onDeploymentZone(*z, *T);
-      }));
-  subs_.push_back(nh.subscribe<marsupial_explorer::DeploymentZone>(
-      topics_.aerial_zone, 10, [this](const marsupial_explorer::DeploymentZone::ConstPtr& z) {
-        eval_->onAerialDeploymentZone(*z);
-      }));
-  for (const std::string* t : {&topics_.ground_handoff_log, &topics_.aerial_handoff_log}) {
+        return lookup(frame, stamp);
+      });
+  // Every topic the reader reads, as whatever type it carries: one of the wrong type is noted in
+  // the report, not refused by the subscription unseen.
+  for (const std::string& topic : reader_->topicsRead()) {
     subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
-        *t, 20, [this](const topic_tools::ShapeShifter::ConstPtr& m) { onHandoffLog(m); }));
+        topic, 20, [this, topic](const topic_tools::ShapeShifter::ConstPtr& m) {
+          reader_->read(topic, *m, ros::Time::now().toSec());
+        }));
   }
-  subs_.push_back(nh.subscribe<marsupial_explorer::VoxelBlockArray>(
-      topics_.tsdf_blocks, 10,
-      [this](const marsupial_explorer::VoxelBlockArray::ConstPtr& b) { eval_->onTsdfBlocks(*b); }));
-  subs_.push_back(nh.subscribe<marsupial_explorer::NavigationGraph>(
-      topics_.unified_graph, 2,
-      [this, inMap](const marsupial_explorer::NavigationGraph::ConstPtr& g) {
-        const auto T = inMap(g->header.frame_id, g->header.stamp);
-        eval_->onUnifiedGraph(*g, T ? *T : Transform::Identity());
-        if (!T) eval_->metrics().note("the unified graph's frame was not in TF: drawn as given");
-      }));
   for (int r = 0; r < kNumEvalRobots; ++r) {
-    const auto robot = static_cast<EvalRobot>(r);
-    subs_.push_back(nh.subscribe<marsupial_explorer::NavigationGraph>(
-        r == 0 ? topics_.ground_graph : topics_.aerial_graph, 2,
-        [this, robot, inMap](const marsupial_explorer::NavigationGraph::ConstPtr& g) {
-          const auto T = inMap(g->header.frame_id, g->header.stamp);
-          if (T) eval_->onGraph(robot, *g, *T);
-        }));
-    subs_.push_back(nh.subscribe<std_msgs::String>(
-        r == 0 ? topics_.ground_status : topics_.aerial_status, 10,
-        [this, robot](const std_msgs::String::ConstPtr& s) {
-          eval_->onPlannerStatus(robot, ros::Time::now().toSec(), s->data);
-        }));
     subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
         r == 0 ? topics_.ground_truth_pose : topics_.aerial_truth_pose, 10,
         [this, r](const geometry_msgs::PoseStamped::ConstPtr& m) { truth_[r] = *m; }));
   }
-  subs_.push_back(nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-      topics_.sim_status, 10,
-      [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& a) { eval_->onDiagnostics(*a); }));
   srv_ = pnh.advertiseService("write_report", &MissionEvaluatorNode::writeReportSrv, this);
   summary_pub_ = pnh.advertise<std_msgs::String>("summary", 1, true);
   diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>(topics_.evaluator_diagnostics, 5);
@@ -262,20 +230,6 @@ std::vector<NodeCpuRecord> MissionEvaluatorNode::cpuRecords() const {
     out.push_back({name, w.cpu_s - w.cpu0_s, (w.wall - w.wall0).toSec(), (w.sim - w.sim0).toSec()});
   }
   return out;
-}
-
-void MissionEvaluatorNode::onHandoffLog(const topic_tools::ShapeShifter::ConstPtr& m) {
-  const std::string& type = m->getDataType();
-  if (type == "diagnostic_msgs/DiagnosticArray") {
-    eval_->onHandoffLog(*m->instantiate<diagnostic_msgs::DiagnosticArray>());
-#ifdef ME_HAVE_HANDOFF_LOG_MSG
-  } else if (type == "marsupial_explorer/HandoffLog") {
-    eval_->onHandoffLog(*m->instantiate<marsupial_explorer::HandoffLog>());
-#endif
-  } else if (handoff_type_warnings_++ == 0) {
-    ROS_WARN("mission_evaluator: handoff_log of type '%s' is not read", type.c_str());
-    eval_->metrics().note("handoff_log messages of type " + type + " were not read");
-  }
 }
 
 bool MissionEvaluatorNode::writeReport(std::string* message) {

@@ -2,6 +2,7 @@
 // live mission_evaluator (coverage against the world's ground truth, deployment vs the true
 // barrier, handoff bytes, stuck) → report.md, metrics.json, coverage.png, map.png.
 #include "marsupial_explorer/ros/mission_evaluator_node.h"
+#include "marsupial_explorer/ros/mission_messages.h"
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -41,7 +42,10 @@ class Replay {
       : eval_(eval),
         period_(sample_period_s),
         max_age_(truth_max_age_s),
-        tf_(ros::Duration(60.0)) {}
+        tf_(ros::Duration(60.0)),
+        reader_(eval, topics_, [this](const std::string& frame, const ros::Time& stamp) {
+          return inMap(frame, stamp);
+        }) {}
 
   void run(const std::string& bag_path) {
     rosbag::Bag bag;
@@ -72,7 +76,6 @@ class Replay {
     const me::MissionTopics& tp = topics_;
     const std::string& topic = m.getTopic();
     const std::string& type = m.getDataType();
-    const me::Transform I = me::Transform::Identity();
     if (type == "tf2_msgs/TFMessage") {
       const auto tf = m.instantiate<tf2_msgs::TFMessage>();
       for (const auto& ts : tf->transforms) {
@@ -84,42 +87,10 @@ class Replay {
     } else if (type == "geometry_msgs/PoseStamped" &&
                (topic == tp.ground_truth_pose || topic == tp.aerial_truth_pose)) {
       truth_[topic == tp.ground_truth_pose ? 0 : 1] = *m.instantiate<geometry_msgs::PoseStamped>();
-    } else if (type == "marsupial_explorer/DeploymentZone" && topic == tp.ground_zone) {
-      const auto z = m.instantiate<marsupial_explorer::DeploymentZone>();
-      const auto T = inMap(z->header.frame_id, z->header.stamp);
-      if (T) {
-        eval_->onDeploymentZone(*z, *T);
-      } else {
-        eval_->metrics().note("a deployment zone in an unknown frame was dropped");
-      }
-    } else if (type == "marsupial_explorer/DeploymentZone" && topic == tp.aerial_zone) {
-      eval_->onAerialDeploymentZone(*m.instantiate<marsupial_explorer::DeploymentZone>());
-    } else if (topic == tp.ground_handoff_log || topic == tp.aerial_handoff_log) {
-      if (type == "diagnostic_msgs/DiagnosticArray") {
-        eval_->onHandoffLog(*m.instantiate<diagnostic_msgs::DiagnosticArray>());
-#ifdef ME_HAVE_HANDOFF_LOG_MSG
-      } else if (type == "marsupial_explorer/HandoffLog") {
-        eval_->onHandoffLog(*m.instantiate<marsupial_explorer::HandoffLog>());
-#endif
-      } else {
-        eval_->metrics().note("handoff_log messages of type " + type + " were not read");
-      }
-    } else if (type == "marsupial_explorer/VoxelBlockArray" && topic == tp.tsdf_blocks) {
-      eval_->onTsdfBlocks(*m.instantiate<marsupial_explorer::VoxelBlockArray>());
-    } else if (type == "marsupial_explorer/NavigationGraph") {
-      const auto g = m.instantiate<marsupial_explorer::NavigationGraph>();
-      const auto T = inMap(g->header.frame_id, g->header.stamp);
-      if (topic == tp.unified_graph) eval_->onUnifiedGraph(*g, T ? *T : I);
-      if (T && topic == tp.ground_graph) eval_->onGraph(me::EvalRobot::kGround, *g, *T);
-      if (T && topic == tp.aerial_graph) eval_->onGraph(me::EvalRobot::kAerial, *g, *T);
-    } else if (type == "std_msgs/String" &&
-               (topic == tp.ground_status || topic == tp.aerial_status)) {
-      eval_->onPlannerStatus(
-          topic == tp.ground_status ? me::EvalRobot::kGround : me::EvalRobot::kAerial,
-          m.getTime().toSec(), m.instantiate<std_msgs::String>()->data);
-    } else if (type == "diagnostic_msgs/DiagnosticArray" &&
-               (topic == tp.sim_status || topic == tp.evaluator_diagnostics)) {
-      eval_->onDiagnostics(*m.instantiate<diagnostic_msgs::DiagnosticArray>());
+    } else if (type == "diagnostic_msgs/DiagnosticArray" && topic == tp.evaluator_diagnostics) {
+      eval_->onDiagnostics(*m.instantiate<diagnostic_msgs::DiagnosticArray>());  // node CPU
+    } else {
+      reader_.read(topic, m, m.getTime().toSec());
     }
   }
 
@@ -159,6 +130,7 @@ class Replay {
   me::MissionTopics topics_;
   double period_, max_age_;
   tf2::BufferCore tf_;
+  me::MissionMessageReader reader_;  // after topics_ and tf_, which it uses
   std::optional<geometry_msgs::PoseStamped> truth_[me::kNumEvalRobots];
   double next_ = me::kNoValue;
   std::size_t messages_ = 0, poses_ = 0;

@@ -4,8 +4,10 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <marsupial_explorer/DeploymentZone.h>
+#include <marsupial_explorer/HandoffLog.h>
 #include <marsupial_explorer/VoxelBlockArray.h>
 #include <rosbag/bag.h>
+#include <std_msgs/String.h>
 #include <yaml-cpp/yaml.h>
 
 #include <gtest/gtest.h>
@@ -175,15 +177,19 @@ TEST_F(ReplayEval, SynthesizedMissionGivesEveryFigure) {
     zone.pose.orientation.w = 1.0;
     zone.reason = "step 0.20 m > h_crit";
     bag.write("/ground/deployment_zone", ros::Time(t0 + 27.5), zone);
-    diagnostic_msgs::DiagnosticArray log;
+    marsupial_explorer::HandoffLog log;  // the aerial side's record: no map size known there
     log.header.stamp = ros::Time(t0 + 27.8);
-    diagnostic_msgs::DiagnosticStatus s;
-    s.name = "graph_handoff";
-    s.message = "accepted";
-    s.values = {kv("id", "77"), kv("outcome", "accepted"), kv("payload_bytes", "5120"),
-                kv("map_bytes", "unknown on the aerial side")};
-    log.status = {s};
+    log.header.frame_id = "map";
+    log.side = "aerial";
+    log.id = 77;
+    log.outcome = marsupial_explorer::HandoffLog::ACCEPTED;
+    log.reason = "accepted";
+    log.payload_bytes = 5120;
+    log.map_bytes = 0;
     bag.write("/aerial/handoff_log", ros::Time(t0 + 27.8), log);
+    std_msgs::String wrong;  // a message of another type on a topic the evaluator reads
+    wrong.data = "accepted";
+    bag.write("/ground/handoff_log", ros::Time(t0 + 27.9), wrong);
   }
   const Result r = run("--bag " + bag_path + " --world stairs_gallery --voxel 0.5 --out " +
                        (dir / "report").string());
@@ -202,6 +208,13 @@ TEST_F(ReplayEval, SynthesizedMissionGivesEveryFigure) {
             j["coverage"]["beyond_barrier_fraction"].as<double>());
   EXPECT_FALSE(j["ground"]["stuck"].as<bool>());
   EXPECT_DOUBLE_EQ(j["realtime_factor"].as<double>(), 1.25);
+  bool noted = false;
+  for (const auto& n : j["notes"]) {
+    noted = noted || n.as<std::string>() ==
+                         "/ground/handoff_log messages of type std_msgs/String were not read "
+                         "(expected marsupial_explorer/HandoffLog)";
+  }
+  EXPECT_TRUE(noted) << "the wrong-type message is not noted";
   EXPECT_NE(r.output.find("deployment: at 27.5 s"), std::string::npos) << r.output;
 }
 

@@ -25,10 +25,7 @@
 #include <tf2_ros/transform_listener.h>
 #include <topic_tools/shape_shifter.h>
 
-#if __has_include(<marsupial_explorer/HandoffLog.h>)
 #include <marsupial_explorer/HandoffLog.h>
-#define ME_HAVE_HANDOFF_LOG_MSG 1
-#endif
 
 #include <map>
 #include <memory>
@@ -38,6 +35,8 @@
 #include <vector>
 
 namespace me {
+
+class MissionMessageReader;
 
 /// Topic names, shared by the node (defaults of its parameters) and replay_eval.
 struct MissionTopics {
@@ -87,10 +86,7 @@ class MissionEvaluation {
   void onDeploymentZone(const marsupial_explorer::DeploymentZone& zone,
                         const Transform& T_map_frame);
   void onAerialDeploymentZone(const marsupial_explorer::DeploymentZone& zone);
-  void onHandoffLog(const diagnostic_msgs::DiagnosticArray& log);
-#ifdef ME_HAVE_HANDOFF_LOG_MSG
   void onHandoffLog(const marsupial_explorer::HandoffLog& log);
-#endif
   void onTsdfBlocks(const marsupial_explorer::VoxelBlockArray& blocks);
   void onUnifiedGraph(const marsupial_explorer::NavigationGraph& graph,
                       const Transform& T_map_frame);
@@ -145,10 +141,10 @@ class MissionEvaluatorNode {
   bool writeReport(std::string* message);
   std::optional<Transform> lookup(const std::string& frame, const ros::Time& stamp);
   std::optional<Transform> pose(EvalRobot r, const ros::Time& now);
-  void onHandoffLog(const topic_tools::ShapeShifter::ConstPtr& msg);
   std::vector<NodeCpuRecord> cpuRecords() const;
 
   std::unique_ptr<MissionEvaluation> eval_;
+  std::unique_ptr<MissionMessageReader> reader_;  //!< the topics' messages into eval_
   MissionTopics topics_;
   std::string report_dir_;
   std::string base_frame_[kNumEvalRobots];
@@ -167,7 +163,6 @@ class MissionEvaluatorNode {
   ros::WallTime wall_start_;
   std::map<std::string, CpuWatch> cpu_;
   bool ended_ = false, written_ = false;
-  std::size_t handoff_type_warnings_ = 0;
 };
 
 }  // namespace me
