@@ -6,6 +6,13 @@ status_rate_hz: 1.0            # mission_sim/status per simulated second (and on
 map_frame: map
 ground:
   lidar_rate_hz: 10.0          # the OS1-64 at 10 Hz, as make_bag
+  lidar:                       # its fan: 64 rings over 45 deg (+-22.5), 1024 columns, 0.3-50 m
+    beams: 64
+    columns: 1024
+    vertical_fov_deg: 45.0
+    vertical_center_deg: 0.0
+    min_range_m: 0.3
+    max_range_m: 50.0
   # RGB-D: make_bag's 15 Hz costs ~0.9 of a core (60 ms a frame); 2.5 Hz keeps an image within
   # 0.3 s of every cloud (semantic fusion pairs within max_image_age_s = 0.5 s).
   camera_rate_hz: 2.5
@@ -24,6 +31,13 @@ ground:
 aerial:
   lidar_rate_hz: 10.0
   lidar_rate_mounted_hz: 2.0   # while riding: enough for its map and co-localization, cheap
+  lidar:                       # the drone's own sensor; the same OS1-64 fan as the Husky's. The
+    beams: 64                  # aerial planner's gain/vertical_fov_rad and the evaluator's
+    columns: 1024              # aerial/sensor fan describe the same sensor: change them together
+    vertical_fov_deg: 45.0
+    vertical_center_deg: 0.0
+    min_range_m: 0.3
+    max_range_m: 50.0
   odom_in_map: [0.0, 0.0, 0.0, 0.0]  # aerial/odom in map [x, y, z, yaw]: the handoff prior too
   mount_xyz_m: [-0.25, 0.0, 0.55]    # on the Husky's top plate behind the LiDAR mast
   flight_height_m: 1.2         # cruise height above the floor (tunnels are 2.6 m high)

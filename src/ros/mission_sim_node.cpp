@@ -19,6 +19,26 @@ namespace {
 
 namespace mmsg = ::marsupial_explorer;
 
+/// A robot's LiDAR from `prefix` (ground/lidar/ or aerial/lidar/): the fan and the range; noise,
+/// dropout and scan period stay the model's. An invalid value is a ConfigError naming its key.
+LidarModel::Config lidarConfig(ParamReader& params, const std::string& prefix) {
+  LidarModel::Config c;
+  params.optional(prefix + "beams", &c.beams)
+      .optional(prefix + "columns", &c.columns)
+      .optional(prefix + "vertical_fov_deg", &c.vertical_fov_deg)
+      .optional(prefix + "vertical_center_deg", &c.vertical_center_deg)
+      .optional(prefix + "min_range_m", &c.min_range_m)
+      .optional(prefix + "max_range_m", &c.max_range_m);
+  try {
+    c.validate();
+  } catch (const ConfigError& e) {
+    const std::string what = e.what(), head = "parameter '" + e.parameter() + "' ";
+    throw ConfigError(prefix + e.parameter(),
+                      what.rfind(head, 0) == 0 ? what.substr(head.size()) : what);
+  }
+  return c;
+}
+
 // Frames and topics of the aerial robot (DESIGN.md §3); the ground robot's are make_bag's.
 constexpr char kAerialOdomFrame[] = "aerial/odom";
 constexpr char kAerialBaseFrame[] = "aerial/base_link";
@@ -118,6 +138,8 @@ MissionSimNode::MissionSimNode(ros::NodeHandle& nh, ros::NodeHandle& nh_private)
   config_.validate();
   gc.validate();
   ac.validate();
+  ground_lidar_ = LidarModel(lidarConfig(params, "ground/lidar/"));
+  aerial_lidar_ = LidarModel(lidarConfig(params, "aerial/lidar/"));
   params.rejectUnknown();
 
   const std::string file = resolveWorldFile(config_.world, ME_WORLDS_DIR);
@@ -296,8 +318,8 @@ void MissionSimNode::publishTf(const ros::Time& stamp) {
 
 void MissionSimNode::publishGroundLidar(const ros::Time& stamp, std::uint64_t index) {
   if (g_lidar_pub_.getNumSubscribers() == 0) return;
-  const LidarScan scan = lidar_.scan(*world_, ground_->pose() * husky_.T_B_L(),
-                                     streamSeed(config_.seed, Stream::kGroundLidar, index));
+  const LidarScan scan = ground_lidar_.scan(*world_, ground_->pose() * husky_.T_B_L(),
+                                            streamSeed(config_.seed, Stream::kGroundLidar, index));
   g_lidar_pub_.publish(toPointCloud2(scan, kSimLidarFrame, stamp));
   ++g_lidar_count_;
 }
@@ -319,8 +341,8 @@ void MissionSimNode::publishCamera(const ros::Time& stamp, std::uint64_t index) 
 
 void MissionSimNode::publishAerialLidar(const ros::Time& stamp, std::uint64_t index) {
   if (a_lidar_pub_.getNumSubscribers() == 0) return;
-  const LidarScan scan = lidar_.scan(*world_, aerial_->pose() * drone_.T_B_L(),
-                                     streamSeed(config_.seed, Stream::kAerialLidar, index));
+  const LidarScan scan = aerial_lidar_.scan(*world_, aerial_->pose() * drone_.T_B_L(),
+                                            streamSeed(config_.seed, Stream::kAerialLidar, index));
   a_lidar_pub_.publish(toPointCloud2(scan, kAerialLidarFrame, stamp));
   ++a_lidar_count_;
 }

@@ -79,7 +79,8 @@ class MissionSimNode {
   std::unique_ptr<TraversalCheck> check_;
   std::unique_ptr<GroundDriver> ground_;
   std::unique_ptr<AerialDriver> aerial_;
-  LidarModel lidar_;
+  LidarModel ground_lidar_,
+      aerial_lidar_;  //!< each robot's own sensor (ground/lidar/, aerial/lidar/)
   RgbdModel camera_;
   Transform T_map_aodom_ = Transform::Identity();
 
