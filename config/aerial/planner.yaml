@@ -14,11 +14,16 @@ footprint_length_m: 0.5        # RobotModel::aerial(): 0.5 m diameter
 footprint_width_m: 0.5
 local_graph:
   half_extent_xy_m: 10.0       # the same 20 m box as the ground robot
+  half_extent_z_m: 6.0         # 12 m tall: up a shaft the drone's fan sees to its top
+  attempts_per_node: 12        # twice the ground's: the taller box is mostly rock
   max_nodes: 600
   collision_radius_m: 0.5      # half the diameter + 10 cm margin + 15 cm for the 0.1 m voxels and control error
 gain:
-  range_m: 10.0                # the same OS1 as the Husky
-  phi_min: 0.35                # as the ground robot: a third of the frustum unknown (planner_tuning.md)
+  range_m: 10.0
+  vertical_fov_rad: 2.967      # 170 deg: the drone's fan (mission_sim.yaml aerial/lidar), up a shaft
+  phi_min: 0.2                 # a fifth of the 170 deg view unknown (the ground's level third, 0.35
+                               # of 60 deg, is 0.12 of it); the top of a shaft's observed column
+                               # scores 0.28-0.36 (docs/planner_tuning.md, "The drone in a shaft")
 deployment:
   w_commit: 0.2                # the goal followed last cycle: worth 10 m of path (no back and forth)
   commit_radius_m: 1.0

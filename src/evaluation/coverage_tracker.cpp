@@ -65,6 +65,10 @@ void CoverageSensor::validate(const std::string& p) const {
 
 CoverageTracker::Config::Config() {
   sensor[1].offset_B_m = Vec3d(0.0, 0.0, 0.10);  // RobotModel::aerial(): LiDAR 0.1 m above
+  // The drone's near-spherical fan (config/mission/mission_sim.yaml aerial/lidar), with the
+  // ground fan's ray density per degree.
+  sensor[1].vertical_fov_deg = 170.0;
+  sensor[1].rays_vertical = 60;
 }
 
 void CoverageTracker::Config::validate() const {

@@ -105,7 +105,7 @@ void AerialDriver::setPath(const std::vector<Vec3d>& path_W) {
 bool AerialDriver::allowed(const Vec3d& next, double d_next) const {
   const double need = config_.radius_m + config_.clearance_margin_m;
   // Inside the margin (e.g. after a take-off under a low roof) only moves away are allowed.
-  return !(d_next < need && d_next < world_->signedDistance(T_W_A_.translation()));
+  return d_next >= need || d_next >= world_->clearance(T_W_A_.translation(), need);
 }
 
 Vec3d AerialDriver::slide(const Vec3d& next) const {
@@ -127,13 +127,16 @@ Vec3d AerialDriver::slide(const Vec3d& next) const {
 bool AerialDriver::tryMove(const Vec3d& wanted) {
   const Vec3d p = T_W_A_.translation();
   Vec3d next = wanted;
-  double d_next = world_->signedDistance(next);
+  // The clearance, not the signed distance: that is only a bound where carved volumes join (a
+  // shaft's foot 0.3 m into a tunnel's roof: below the margin anywhere in the seam).
+  const double need = config_.radius_m + config_.clearance_margin_m;
+  double d_next = world_->clearance(next, need);
   if (!allowed(next, d_next)) {
     // Too close ahead: the step is refused, but the guard slides along the rock when that keeps
     // the clearance.
     ++refused_steps_;
     const Vec3d along = slide(wanted);
-    const double d_along = world_->signedDistance(along);
+    const double d_along = world_->clearance(along, need);
     // A slide of under a tenth of the step is no way on: the drone stops (blocked).
     if (!((along - p).norm() > 0.1 * (wanted - p).norm()) || !allowed(along, d_along)) {
       if (!blocked_) {

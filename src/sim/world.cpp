@@ -368,6 +368,46 @@ double World::signedDistance(const Vec3d& p) const {
   return phi;
 }
 
+bool World::ballFree(const Vec3d& c, double r) const {
+  if (!c.allFinite() || !(r >= 0.0)) return false;
+  if (signedDistance(c) >= r) return true;
+  for (int s : solids_) {
+    const Primitive& q = prims_[s];
+    if (q.aabb.distance(c) < r && q.signedDistance(c) < r) return false;
+  }
+  const auto carved = [&](const Vec3d& p) {
+    for (int k : carves_) {
+      if (prims_[k].contains(p)) return true;
+    }
+    return false;
+  };
+  if (!carved(c)) return false;
+  // A Fibonacci lattice on a sphere 3 % larger: its points lie within about 0.13 rad of any
+  // direction, and a 3 % larger ball reaches 0.24 rad round the point where a surface touches
+  // the true one, so a ball that touches rock is always refused (a few mm conservative).
+  constexpr int kPoints = 256;
+  const double R = 1.03 * r;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < kPoints; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / kPoints;
+    const double rho = std::sqrt(1.0 - z * z), a = golden * i;
+    if (!carved(c + R * Vec3d(rho * std::cos(a), rho * std::sin(a), z))) return false;
+  }
+  return true;
+}
+
+double World::clearance(const Vec3d& p, double up_to) const {
+  const double d = signedDistance(p);
+  if (!(d < up_to) || !ballFree(p, 0.0)) return d;
+  double lo = std::max(d, 0.0), hi = up_to;
+  if (ballFree(p, hi)) return hi;
+  while (hi - lo > 2e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (ballFree(p, mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 struct World::Event {
   double t;
   int prim;

@@ -101,7 +101,12 @@ TEST(AerialDriver, FollowsAPathAroundABendThatAWayPointWouldCut) {
   AerialDriverConfig c;
   const Transform T = makeTransformXyzYaw(2, 0, 0, 0);
   const Vec3d end(10, 8, 1.2);
+  // Steps at which the drone's ball (radius and margin, 3 % less for the check's own margin) is
+  // not free of rock; the signed distance is only a bound where the two legs join.
+  const double need = c.radius_m + c.clearance_margin_m;
+  int touches = 0;
   auto fly = [&](bool as_path, double* max_off_path) {
+    touches = 0;
     AerialDriver d(w, c, T);
     takeOff(&d, T);
     if (as_path) {
@@ -118,6 +123,7 @@ TEST(AerialDriver, FollowsAPathAroundABendThatAWayPointWouldCut) {
       const double leg1 = std::hypot(p.y(), p.z() - 1.2) + std::max(0.0, p.x() - 10.0);
       const double leg2 = std::hypot(p.x() - 10.0, p.z() - 1.2) + std::max(0.0, -p.y());
       *max_off_path = std::max(*max_off_path, std::min(leg1, leg2));
+      if (!w.ballFree(p, need / 1.03 - 1e-3)) ++touches;
     }
     return d;
   };
@@ -127,10 +133,12 @@ TEST(AerialDriver, FollowsAPathAroundABendThatAWayPointWouldCut) {
   EXPECT_EQ(along.refusedSteps(), 0u);
   EXPECT_LE(off, c.lookahead_m);
   EXPECT_GE(along.minClearanceM(), c.radius_m + c.clearance_margin_m);
-  // The same end as a single way point: the drone heads into the rock and is stopped.
+  // The same end as a single way point: the drone heads into the rock, its steps are refused,
+  // and only the guard's slide along the wall (far off the path) takes it round the corner.
   const AerialDriver cut = fly(false, &off);
-  EXPECT_GT((cut.pose().translation() - end).norm(), 1.0);
   EXPECT_GT(cut.refusedSteps(), 0u);
+  EXPECT_GT(off, 1.0);
+  EXPECT_EQ(touches, 0);
 }
 
 TEST(AerialDriver, NeverComesCloserToTheRockThanRadiusPlusMargin) {
@@ -216,6 +224,29 @@ TEST(AerialDriver, FliesOverTheStairsThatStopTheHusky) {
   EXPECT_EQ(d.refusedSteps(), 0u);
   EXPECT_GE(d.minClearanceM(), c.radius_m + c.clearance_margin_m);
   EXPECT_GT(d.distanceFlownM(), 18.0);
+}
+
+// A shaft whose foot is 0.3 m into a 3 m tunnel's roof (world_gen's shaft family): the drone
+// climbs from the tunnel up the shaft. The world's signed distance is only a bound in the seam
+// (below the 0.35 m radius and margin there), and had held every drone under the roof.
+TEST(AerialDriver, ClimbsFromATunnelUpAShaft) {
+  const World w = World::fromYamlString(
+      "name: shaft\nstart: {position: [1, 0, 0]}\n"
+      "tunnels: [{name: t, points: [[0, 0, 0], [10, 0, 0]], width_m: 4.0, height_m: 3.0}]\n"
+      "shafts: [{center: [5, 0], z_min: 2.7, z_max: 7.0, radius_m: 1.3}]\n");
+  AerialDriverConfig c;
+  const Transform T = makeTransformXyzYaw(4, 0, 0, 0);
+  AerialDriver d(w, c, T);
+  takeOff(&d, T);
+  for (const Vec3d& wp : {Vec3d(5, 0, 1.5), Vec3d(5, 0, 5.5)}) {
+    d.setWaypoint(wp);
+    for (double t = 0; t < 40 && (d.pose().translation() - wp).norm() > c.goal_tolerance_m;
+         t += kDt) {
+      d.step(kDt, T);
+    }
+    EXPECT_LT((d.pose().translation() - wp).norm(), c.goal_tolerance_m) << d.message();
+  }
+  EXPECT_GT(d.pose().translation().z(), 5.0);
 }
 
 TEST(AerialDriver, RefusesBadConfig) {

@@ -116,6 +116,45 @@ TEST(WorldQueries, OccupancyAndSignedDistance) {
   EXPECT_NEAR(w.signedDistance(Vec3d(0, 0, -0.25)), -0.25, 1e-9);  // in the rock
 }
 
+// A shaft rising from a tunnel's roof (world_gen's shaft family: its foot 0.3 m below the roof).
+// signedDistance is the larger of the two carved volumes' inner distances, so anywhere in the
+// seam it is below the 0.35 m a drone needs, although the opening is 2.6 m wide; ballFree is
+// exact there, and still refuses rock, a solid and the shaft's wall.
+TEST(WorldQueries, ABallPassesTheSeamWhereAShaftJoinsATunnelsRoof) {
+  const World w = World::fromYamlString(R"(
+name: shaft_seam
+start: {position: [0, 0, 0]}
+tunnels:
+  - {name: main, points: [[0, 0, 0], [10, 0, 0]], width_m: 4.0, height_m: 3.0}
+shafts:
+  - {center: [5, 0], z_min: 2.7, z_max: 7.0, radius_m: 1.3}
+rubble:
+  - {shape: box, center: [8, 0, 0.5], size: [1, 1, 1]}
+)");
+  const double r = 0.35;
+  for (double z = 2.5; z <= 3.3; z += 0.05) {
+    const Vec3d p(5, 0, z);
+    EXPECT_TRUE(w.ballFree(p, r)) << "z " << z;
+    if (z > 2.66 && z < 3.04) EXPECT_LT(w.signedDistance(p), r) << "z " << z;  // the bound
+  }
+  EXPECT_TRUE(w.ballFree(Vec3d(5, 0, 5), r));    // in the shaft
+  EXPECT_TRUE(w.ballFree(Vec3d(2, 0, 1.5), r));  // in the tunnel
+  // What is within the radius is refused: the roof beside the shaft, its wall, the floor, the
+  // box, and a centre in the rock.
+  EXPECT_FALSE(w.ballFree(Vec3d(2, 0, 2.8), r));
+  EXPECT_FALSE(w.ballFree(Vec3d(5, 1.1, 5), r));
+  EXPECT_FALSE(w.ballFree(Vec3d(5, 0, 0.2), r));
+  EXPECT_FALSE(w.ballFree(Vec3d(8, 0, 1.2), r));
+  EXPECT_FALSE(w.ballFree(Vec3d(5, 0, 8), r));
+  EXPECT_FALSE(w.ballFree(Vec3d(5, 0, NAN), r));
+  // The clearance: the radius asked for in the seam, the roof's exact distance beside it.
+  EXPECT_LT(w.signedDistance(Vec3d(5, 0, 2.9)), r);
+  EXPECT_EQ(w.clearance(Vec3d(5, 0, 2.9), r), r);
+  EXPECT_NEAR(w.clearance(Vec3d(2, 0, 2.8), r), 0.2, 3e-3);
+  EXPECT_NEAR(w.clearance(Vec3d(2, 0, 1.5), r), 1.5, 1e-9);  // not below r: signedDistance
+  EXPECT_LT(w.clearance(Vec3d(5, 0, -0.2), r), 0.0);         // in the rock
+}
+
 TEST(WorldQueries, GroundLevelsOfAColumn) {
   const World w = analyticRoom();
   const auto levels = w.groundLevels(5.0, 0.0);  // on the box

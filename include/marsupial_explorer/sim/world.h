@@ -121,6 +121,17 @@ class World {
   /// exact surface; away from it the magnitude is a lower bound (min/max combination of exact
   /// primitive distances).
   double signedDistance(const Vec3d& p_W) const;
+  /// No rock and no solid within radius_m of centre_W: exact where signedDistance is only a
+  /// bound. Where carved volumes join (a shaft rising from a tunnel's roof, 0.3 m of overlap),
+  /// signedDistance is the larger of their inner distances, which is below the clearance a 0.35 m
+  /// ball needs anywhere in the seam although the opening is 2.6 m wide. Then solids are checked
+  /// by their exact distances and the carved union by its centre and 256 points on a sphere 3 %
+  /// larger than the ball (0.08 m apart at 0.35 m; a ball that touches rock is refused).
+  bool ballFree(const Vec3d& centre_W, double radius_m) const;
+  /// The distance from p_W to rock or a solid where it is below up_to_m (ballFree bisected to
+  /// 2 mm, a few mm short), else signedDistance (>= up_to_m); negative in rock as
+  /// signedDistance.
+  double clearance(const Vec3d& p_W, double up_to_m) const;
   /// The floors of the column at (x, y), bottom up (overlapping levels: stairs under a gallery).
   std::vector<GroundLevel> groundLevels(double x_m, double y_m) const;
   /// The material a surface point shows (patches override upward-facing floors).
