@@ -108,7 +108,12 @@ MissionEvaluatorNode::MissionEvaluatorNode(ros::NodeHandle& nh, ros::NodeHandle&
   for (int r = 0; r < kNumEvalRobots; ++r) {
     subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
         r == 0 ? topics_.ground_truth_pose : topics_.aerial_truth_pose, 10,
-        [this, r](const geometry_msgs::PoseStamped::ConstPtr& m) { truth_[r] = *m; }));
+        [this, r](const geometry_msgs::PoseStamped::ConstPtr& m) {
+          truth_[r] = *m;
+          // The mission starts with the first true pose, not with the first coverage sample
+          // (a 1 s timer that a loaded machine fires late).
+          if (!m->header.stamp.isZero()) eval_->metrics().observeTime(m->header.stamp.toSec());
+        }));
   }
   srv_ = pnh.advertiseService("write_report", &MissionEvaluatorNode::writeReportSrv, this);
   summary_pub_ = pnh.advertise<std_msgs::String>("summary", 1, true);
@@ -256,7 +261,7 @@ bool MissionEvaluatorNode::writeReport(std::string* message) {
     << (s.ground_stuck ? "yes" : "no") << ", falls " << s.fall_events.size();
   *message = o.str();
   std_msgs::String msg;
-  msg.data = metricsToJson(s).dump();
+  msg.data = metricsJson(s);
   if (ros::ok()) summary_pub_.publish(msg);
   return true;
 }

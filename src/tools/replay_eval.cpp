@@ -86,7 +86,10 @@ class Replay {
       }
     } else if (type == "geometry_msgs/PoseStamped" &&
                (topic == tp.ground_truth_pose || topic == tp.aerial_truth_pose)) {
-      truth_[topic == tp.ground_truth_pose ? 0 : 1] = *m.instantiate<geometry_msgs::PoseStamped>();
+      auto& truth = truth_[topic == tp.ground_truth_pose ? 0 : 1];
+      truth = *m.instantiate<geometry_msgs::PoseStamped>();
+      // The mission starts with the first true pose, as live.
+      if (!truth->header.stamp.isZero()) eval_->metrics().observeTime(truth->header.stamp.toSec());
     } else if (type == "diagnostic_msgs/DiagnosticArray" && topic == tp.evaluator_diagnostics) {
       eval_->onDiagnostics(*m.instantiate<diagnostic_msgs::DiagnosticArray>());  // node CPU
     } else {
