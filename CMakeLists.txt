@@ -39,6 +39,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io kdtree features registration)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 find_package(octomap REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # metrics.json (evaluation)
 
 add_message_files(FILES
   CandidatePath.msg

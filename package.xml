@@ -42,6 +42,7 @@
   <depend>libopencv-dev</depend>
   <depend>octomap</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -4,10 +4,9 @@
 add_library(me_evaluation
   src/evaluation/coverage_tracker.cpp
   src/evaluation/free_space_grid.cpp
-  src/evaluation/json_writer.cpp
   src/evaluation/mission_metrics.cpp
   src/evaluation/report_writer.cpp)
-target_link_libraries(me_evaluation PUBLIC me_sim PRIVATE ${OpenCV_LIBS})
+target_link_libraries(me_evaluation PUBLIC me_sim PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
 me_add_gtest(test_evaluation
   test/evaluation/test_coverage_tracker.cpp

@@ -2,6 +2,8 @@
 
 #include "marsupial_explorer/common/config_check.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -20,7 +22,12 @@ double pathLength(const std::vector<Vec3d>& pts) {
   return d;
 }
 
-JsonValue vec(const Vec3d& p) { return JsonValue::array({p.x(), p.y(), p.z()}); }
+using Json = nlohmann::ordered_json;  // keys in the order written
+
+Json vec(const Vec3d& p) { return Json::array({p.x(), p.y(), p.z()}); }
+
+// A number, or null where it was not measured (NaN, infinity).
+Json num(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 }  // namespace
 
@@ -234,75 +241,68 @@ MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
   return s;
 }
 
-JsonValue metricsToJson(const MissionSummary& s) {
-  JsonValue j = JsonValue::object();
-  j.set("world", s.world);
-  j.set("mission.start_time_s", s.start_s);
-  j.set("mission.duration_s", s.duration_s);
+std::string metricsJson(const MissionSummary& s) {
+  Json j;
+  j["world"] = s.world;
+  j["mission"] = {{"start_time_s", num(s.start_s)}, {"duration_s", num(s.duration_s)}};
 
-  j.set("deployment.declared", s.deployed);
-  j.set("deployment.zones", static_cast<std::uint64_t>(s.zones));
-  j.set("deployment.time_s", s.deployed ? s.deployment_time_s : kNoValue);
-  j.set("deployment.distance_to_barrier_m", s.distance_to_barrier_m);
-  j.set("deployment.id", s.deployed ? JsonValue(s.deployment.id) : JsonValue());
-  j.set("deployment.position_m", s.deployed ? vec(s.deployment.p_W) : JsonValue());
-  j.set("deployment.nearest_barrier_m",
-        s.deployed && s.nearest_barrier_W.allFinite() ? vec(s.nearest_barrier_W) : JsonValue());
-  j.set("deployment.reason", s.deployed ? JsonValue(s.deployment.reason) : JsonValue());
+  Json& d = j["deployment"];
+  d["declared"] = s.deployed;
+  d["zones"] = static_cast<std::uint64_t>(s.zones);
+  d["time_s"] = s.deployed ? num(s.deployment_time_s) : Json(nullptr);
+  d["distance_to_barrier_m"] = num(s.distance_to_barrier_m);
+  d["id"] = s.deployed ? Json(s.deployment.id) : Json(nullptr);
+  d["position_m"] = s.deployed ? vec(s.deployment.p_W) : Json(nullptr);
+  d["nearest_barrier_m"] =
+      s.deployed && s.nearest_barrier_W.allFinite() ? vec(s.nearest_barrier_W) : Json(nullptr);
+  d["reason"] = s.deployed ? Json(s.deployment.reason) : Json(nullptr);
 
-  j.set("handoff.accepted", s.handoff_accepted);
-  j.set("handoff.time_s", s.handoff_time_s);
-  j.set("handoff.payload_bytes", s.payload_bytes);
-  j.set("handoff.map_bytes", s.map_bytes);
-  j.set("handoff.payload_to_map_ratio", s.payload_to_map_ratio);
-  j.set("handoff.payload_source", s.payload_source);
-  j.set("handoff.map_source", s.map_source);
+  j["handoff"] = {{"accepted", s.handoff_accepted},
+                  {"time_s", num(s.handoff_time_s)},
+                  {"payload_bytes", num(s.payload_bytes)},
+                  {"map_bytes", num(s.map_bytes)},
+                  {"payload_to_map_ratio", num(s.payload_to_map_ratio)},
+                  {"payload_source", s.payload_source},
+                  {"map_source", s.map_source}};
 
-  j.set("coverage.voxel_size_m", s.voxel_size_m);
-  j.set("coverage.free_m3", s.free_m3);
-  j.set("coverage.ground_m3", s.ground_m3);
-  j.set("coverage.aerial_m3", s.aerial_m3);
-  j.set("coverage.combined_m3", s.combined_m3);
-  j.set("coverage.combined_to_ground_ratio", s.combined_to_ground_ratio);
-  j.set("coverage.beyond_barrier_m3", s.beyond_m3);
-  j.set("coverage.beyond_barrier_aerial_m3", s.beyond_aerial_m3);
-  j.set("coverage.beyond_barrier_fraction", s.beyond_barrier_fraction);
-  j.set("coverage.deployment_region_m3", s.deployment_region_m3);
-  j.set("coverage.deployment_region_fraction", s.deployment_region_fraction);
+  j["coverage"] = {{"voxel_size_m", num(s.voxel_size_m)},
+                   {"free_m3", num(s.free_m3)},
+                   {"ground_m3", num(s.ground_m3)},
+                   {"aerial_m3", num(s.aerial_m3)},
+                   {"combined_m3", num(s.combined_m3)},
+                   {"combined_to_ground_ratio", num(s.combined_to_ground_ratio)},
+                   {"beyond_barrier_m3", num(s.beyond_m3)},
+                   {"beyond_barrier_aerial_m3", num(s.beyond_aerial_m3)},
+                   {"beyond_barrier_fraction", num(s.beyond_barrier_fraction)},
+                   {"deployment_region_m3", num(s.deployment_region_m3)},
+                   {"deployment_region_fraction", num(s.deployment_region_fraction)}};
 
   // Status events as [{time_s after the start, status}].
   const auto eventList = [&s](const std::vector<StatusRecord>& records) {
-    JsonValue events = JsonValue::array();
+    Json events = Json::array();
     for (const auto& e : records) {
-      JsonValue ev = JsonValue::object();
-      ev.set("time_s", e.t_s - s.start_s);
-      ev.set("status", e.text);
-      events.push(std::move(ev));
+      events.push_back({{"time_s", num(e.t_s - s.start_s)}, {"status", e.text}});
     }
     return events;
   };
-  j.set("ground.stuck", s.ground_stuck);
-  j.set("ground.stuck_events", eventList(s.stuck_events));
-  j.set("ground.falls", static_cast<double>(s.fall_events.size()));
-  j.set("ground.fall_events", eventList(s.fall_events));
-  j.set("ground.distance_m", s.ground_distance_m);
-  j.set("aerial.distance_m", s.aerial_distance_m);
+  j["ground"] = {{"stuck", s.ground_stuck},
+                 {"stuck_events", eventList(s.stuck_events)},
+                 {"falls", s.fall_events.size()},
+                 {"fall_events", eventList(s.fall_events)},
+                 {"distance_m", num(s.ground_distance_m)}};
+  j["aerial"] = {{"distance_m", num(s.aerial_distance_m)}};
 
-  JsonValue nodes = JsonValue::array();
+  Json nodes = Json::array();
   for (const auto& c : s.node_cpu) {
-    JsonValue n = JsonValue::object();
-    n.set("name", c.node);
-    n.set("cpu_s", c.cpu_s);
-    n.set("wall_s", c.wall_s);
-    n.set("cpu_per_sim_s", c.sim_s > 0.0 ? c.cpu_s / c.sim_s : kNoValue);
-    nodes.push(std::move(n));
+    nodes.push_back({{"name", c.node},
+                     {"cpu_s", num(c.cpu_s)},
+                     {"wall_s", num(c.wall_s)},
+                     {"cpu_per_sim_s", c.sim_s > 0.0 ? num(c.cpu_s / c.sim_s) : Json(nullptr)}});
   }
-  j.set("nodes", std::move(nodes));
-  j.set("realtime_factor", s.realtime_factor);
-  JsonValue notes = JsonValue::array();
-  for (const auto& n : s.notes) notes.push(n);
-  j.set("notes", std::move(notes));
-  return j;
+  j["nodes"] = std::move(nodes);
+  j["realtime_factor"] = num(s.realtime_factor);
+  j["notes"] = s.notes;
+  return j.dump(2);
 }
 
 }  // namespace me

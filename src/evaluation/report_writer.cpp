@@ -331,7 +331,7 @@ std::vector<std::string> ReportWriter::write(const std::string& dir, const Missi
     f << content;
     if (!f) throw std::runtime_error("cannot write '" + path + "'");
   };
-  writeText(json, metricsToJson(s).dump());
+  writeText(json, metricsJson(s));
   writeText(md, markdown(s, metrics));
   writeCoveragePlot(plot, coverage, s);
   writeMap(map, metrics, coverage, s);

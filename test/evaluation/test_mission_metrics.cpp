@@ -148,7 +148,7 @@ TEST_F(Recorded, AFallIsItsOwnEvent) {
   const MissionSummary s = m.summarize(cov);
   ASSERT_EQ(s.fall_events.size(), 1u);  // the same status twice is one event
   EXPECT_FALSE(s.ground_stuck);
-  const YAML::Node j = YAML::Load(metricsToJson(s).dump());
+  const YAML::Node j = YAML::Load(metricsJson(s));
   EXPECT_EQ(j["ground"]["falls"].as<int>(), 1);
   EXPECT_NE(j["ground"]["fall_events"][0]["status"].as<std::string>().find("drop of 2.00 m"),
             std::string::npos);
@@ -156,7 +156,7 @@ TEST_F(Recorded, AFallIsItsOwnEvent) {
 
 TEST_F(Recorded, MetricsJsonRoundTripsWithTheRequiredKeys) {
   const MissionSummary s = m.summarize(cov);
-  const std::string text = metricsToJson(s).dump();
+  const std::string text = metricsJson(s);
   const YAML::Node j = YAML::Load(text);  // JSON is YAML
   ASSERT_TRUE(j.IsMap()) << text;
   const char* required[][2] = {{"deployment", "distance_to_barrier_m"},
@@ -189,7 +189,7 @@ TEST_F(Recorded, MetricsJsonRoundTripsWithTheRequiredKeys) {
 
 TEST(MetricsJson, MissingValuesAreNull) {
   MissionSummary s;  // nothing measured
-  const std::string text = metricsToJson(s).dump();
+  const std::string text = metricsJson(s);
   const YAML::Node j = YAML::Load(text);
   EXPECT_TRUE(j["deployment"]["distance_to_barrier_m"].IsNull()) << text;
   EXPECT_TRUE(j["realtime_factor"].IsNull());
@@ -197,16 +197,21 @@ TEST(MetricsJson, MissingValuesAreNull) {
   EXPECT_EQ(text.find("nan"), std::string::npos);
 }
 
-TEST(JsonValue, EscapesAndNests) {
-  JsonValue j = JsonValue::object();
-  j.set("a.b", "x\"y\n");
-  j.set("a.c", std::uint64_t{18446744073709551615ull});
-  j.set("d", JsonValue::array({1, true, JsonValue()}));
-  const YAML::Node y = YAML::Load(j.dump());
-  EXPECT_EQ(y["a"]["b"].as<std::string>(), "x\"y\n");
-  EXPECT_EQ(y["a"]["c"].as<std::uint64_t>(), 18446744073709551615ull);
-  EXPECT_EQ(y["d"].size(), 3u);
-  EXPECT_THROW(j.set("", 1), std::invalid_argument);
+TEST(MetricsJson, StringsAreEscapedAndIntegersExact) {
+  MissionSummary s;
+  s.world = "a \"quoted\"\nworld";
+  s.deployed = true;
+  s.deployment.id = 18446744073709551615ull;
+  s.notes = {"first", "second \\ note"};
+  const std::string text = metricsJson(s);
+  const YAML::Node j = YAML::Load(text);
+  EXPECT_EQ(j["world"].as<std::string>(), s.world) << text;
+  EXPECT_EQ(j["deployment"]["id"].as<std::uint64_t>(), 18446744073709551615ull);
+  ASSERT_EQ(j["notes"].size(), 2u);
+  EXPECT_EQ(j["notes"][1].as<std::string>(), "second \\ note");
+  // The keys in the order written: world, mission, deployment, ...
+  EXPECT_LT(text.find("\"world\""), text.find("\"mission\""));
+  EXPECT_LT(text.find("\"mission\""), text.find("\"deployment\""));
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #pragma once
 
 #include "marsupial_explorer/evaluation/coverage_tracker.h"
-#include "marsupial_explorer/evaluation/json_writer.h"
 #include "marsupial_explorer/sim/reachability.h"
 
 #include <cstdint>
@@ -162,7 +161,8 @@ class MissionMetrics {
 };
 
 /// metrics.json: the summary as nested objects (deployment.*, handoff.*, coverage.*, ground.*,
-/// aerial.*, nodes[], realtime_factor, …); NaN → null.
-JsonValue metricsToJson(const MissionSummary& s);
+/// aerial.*, nodes[], realtime_factor, …) in that order, indented by two spaces (nlohmann::json);
+/// a value not measured (NaN, infinity) is null.
+std::string metricsJson(const MissionSummary& s);
 
 }  // namespace me
