@@ -158,6 +158,7 @@ TEST(MissionHandoff, GroundDeploysHandsOffAndTheAerialPlannerExploresBeyondTheBa
   std::optional<Transform> T_aodom_abase_flying;  // set once the drone takes off
   bool colocalized = false;
   std::optional<mmsg::Colocalize::Response> coloc;
+  int coloc_attempts = 0;
   ros::Time last_stamp = t0;
 
   // The drone: aerial/odom -> aerial/base_link, riding with the Husky's LiDAR until it takes off.
@@ -232,8 +233,15 @@ TEST(MissionHandoff, GroundDeploysHandsOffAndTheAerialPlannerExploresBeyondTheBa
         srv.request.scan = movedCloud(
             *cloud, tf2::transformToEigen(tf.lookupTransform("map", "ground/lidar", stamp)), "map");
         ASSERT_TRUE(ros::service::call("/aerial/colocalize", srv));
-        coloc = srv.response;
-        colocalized = true;
+        // The drone's first scans may not have reached graph_handoff yet (a subscription
+        // connects asynchronously; seen once under scripts/test): ask again with the next ones.
+        const bool no_scan_yet =
+            !srv.response.success &&
+            srv.response.message.find("no aerial scan received") != std::string::npos;
+        if (!no_scan_yet || ++coloc_attempts >= 5) {
+          coloc = srv.response;
+          colocalized = true;
+        }
       }
     } else if (auto image = m.instantiate<sensor_msgs::Image>()) {
       it->second.publish(*image);
