@@ -9,6 +9,7 @@
 #include "marsupial_explorer/planning/floor_along_path.h"
 #include "marsupial_explorer/planning/grid_terrain_map.h"
 #include "marsupial_explorer/planning/hierarchical_planner.h"
+#include "marsupial_explorer/planning/local_graph.h"
 #include "marsupial_explorer/planning/tsdf_volumetric_map.h"
 #include "tsdf_corridors.h"
 
@@ -16,6 +17,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -380,6 +382,46 @@ void BM_FloorEndAlongPathBaselineFootprints(benchmark::State& state) {
     }
   }
 }
+// The aerial G_L (config/aerial/planner.yaml: a 20 x 20 x 12 m box, 12 attempts per node, a
+// 0.5 m body radius) with and without nodes along narrow passages (passage_width_m 2 m): in the
+// 6 m drifts (no passage: the cost is the span test alone) and in 1.8 m crawlways of the same
+// 2.5 m height (every sampled node walks along the crawlway). Counter: nodes per graph.
+void aerialLocalGraph(benchmark::State& state, double corridor_width_m, double passage_width_m) {
+  me::test::CorridorTsdfWorld w = world(13.0);
+  if (corridor_width_m < 6.0) {
+    const double h = 0.5 * corridor_width_m;
+    w.corridors = {Rect{-3.0, 30.0, -h, h}, Rect{7.0 - h, 7.0 + h, -30.0, 30.0}};
+  }
+  static std::map<double, me::Layer> layers;
+  auto it = layers.find(corridor_width_m);
+  if (it == layers.end()) it = layers.emplace(corridor_width_m, w.layer()).first;
+  const me::TsdfVolumetricMap volume(it->second, volumeConfig(true));
+  me::LocalGraphConfig c;
+  c.mode = me::PlannerMode::kAerial;
+  c.half_extent_z_m = 6.0;
+  c.attempts_per_node = 12;
+  c.collision_radius_m = 0.5;
+  c.passage_width_m = passage_width_m;
+  me::LocalGraphBuilder builder(c);
+  const me::PlanarPose robot{me::Vec3d(0.0, 0.0, 1.2), 0.0};
+  double nodes = 0.0;
+  for (auto _ : state) {
+    std::uint64_t next_id = 1;
+    const me::IndexedGraph g = builder.build(robot, nullptr, volume, &next_id);
+    nodes += static_cast<double>(g.nodes.size());
+    benchmark::DoNotOptimize(g.nodes.data());
+  }
+  state.counters["nodes"] = nodes / static_cast<double>(state.iterations());
+}
+void BM_AerialLocalGraphDrifts(benchmark::State& s) { aerialLocalGraph(s, 6.0, 2.0); }
+void BM_AerialLocalGraphDriftsBaseline(benchmark::State& s) { aerialLocalGraph(s, 6.0, 0.0); }
+void BM_AerialLocalGraphCrawlways(benchmark::State& s) { aerialLocalGraph(s, 1.8, 2.0); }
+void BM_AerialLocalGraphCrawlwaysBaseline(benchmark::State& s) { aerialLocalGraph(s, 1.8, 0.0); }
+BENCHMARK(BM_AerialLocalGraphDrifts)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AerialLocalGraphDriftsBaseline)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AerialLocalGraphCrawlways)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AerialLocalGraphCrawlwaysBaseline)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 BENCHMARK(BM_FloorEndAlongPath)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FloorEndAlongPathCentreLine)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FloorEndAlongPathBaselineFootprints)->Unit(benchmark::kMicrosecond);

@@ -30,6 +30,7 @@ me_add_gtest(test_planning
   test/planning/test_floor_along_path.cpp
   test/planning/test_hierarchical_planner.cpp
   test/planning/test_global_graph.cpp
+  test/planning/test_local_graph.cpp
   test/planning/test_point_index.cpp
   test/planning/test_stall_monitor.cpp
   LIBS me_planning)

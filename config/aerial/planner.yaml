@@ -16,6 +16,9 @@ local_graph:
   half_extent_xy_m: 10.0       # the same 20 m box as the ground robot
   half_extent_z_m: 6.0         # 12 m tall: up a shaft the drone's fan sees to its top
   attempts_per_node: 12        # twice the ground's: the taller box is mostly rock
+  passage_width_m: 2.0         # where the drone's centre cannot move 2 m across (a shaft of up to
+                               # ~3 m, wall to wall), nodes follow the passage: uniform samples left
+                               # gaps in a shaft's column (held-out 2078 turned back under its top)
   max_nodes: 600
   collision_radius_m: 0.5      # half the diameter + 10 cm margin + 15 cm for the 0.1 m voxels and control error
 gain:

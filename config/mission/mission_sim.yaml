@@ -32,9 +32,9 @@ aerial:
   lidar_rate_hz: 10.0
   lidar_rate_mounted_hz: 2.0   # while riding: enough for its map and co-localization, cheap
   lidar:                       # the drone's own sensor: a near-spherical fan (64 rings over
-    beams: 64                  # 170 deg) that sees up a shaft and down a drop. The aerial planner's
-    columns: 1024              # gain/vertical_fov_rad and the evaluator's aerial fan describe the
-    vertical_fov_deg: 170.0    # same sensor: change them together
+    beams: 64                  # 170 deg) that sees up a shaft and down a drop. The evaluator reads
+    columns: 1024              # this fan (sim_mission.launch); the aerial planner's
+    vertical_fov_deg: 170.0    # gain/vertical_fov_rad describes the same sensor: change it too
     vertical_center_deg: 0.0
     min_range_m: 0.3
     max_range_m: 50.0

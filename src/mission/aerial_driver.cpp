@@ -105,7 +105,13 @@ void AerialDriver::setPath(const std::vector<Vec3d>& path_W) {
 bool AerialDriver::allowed(const Vec3d& next, double d_next) const {
   const double need = config_.radius_m + config_.clearance_margin_m;
   // Inside the margin (e.g. after a take-off under a low roof) only moves away are allowed.
-  return d_next >= need || d_next >= world_->clearance(T_W_A_.translation(), need);
+  if (d_next >= need) return true;
+  const Vec3d& here = T_W_A_.translation();
+  if (here != clearance_at_) {
+    clearance_at_ = here;
+    clearance_here_m_ = world_->clearance(here, need);
+  }
+  return d_next >= clearance_here_m_;
 }
 
 Vec3d AerialDriver::slide(const Vec3d& next) const {
@@ -158,6 +164,8 @@ bool AerialDriver::tryMove(const Vec3d& wanted) {
   blocked_ = false;
   distance_m_ += (next - p).norm();
   T_W_A_.translation() = next;
+  clearance_at_ = next;
+  clearance_here_m_ = d_next;
   min_clearance_m_ = std::min(min_clearance_m_, d_next);
   return true;
 }

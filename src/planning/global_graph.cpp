@@ -144,7 +144,8 @@ IndexedGraph GlobalGraph::graph(std::vector<std::size_t>* frontier_index) const 
 
 std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w_length,
                                                      std::vector<NodeId>* node_ids,
-                                                     const GoalCommitment& commitment) const {
+                                                     const GoalCommitment& commitment,
+                                                     const JoinRule& joinable) const {
   const auto nearest = nearestTrajectoryNode(from);
   if (!nearest || frontiers_.empty()) return std::nullopt;
   std::vector<std::size_t> frontier_index;
@@ -156,8 +157,18 @@ std::optional<Path3d> GlobalGraph::repositioningPath(const Vec3d& from, double w
   GraphNode start;
   start.position = from;
   const std::size_t s = g.addNode(start);
+  std::vector<std::size_t> near;
   for (std::size_t i = 0; i < trajectory_.size(); ++i) {
-    if ((trajectory_[i].position - from).norm() <= join_m) g.addEdge(s, i);
+    if ((trajectory_[i].position - from).norm() <= join_m) near.push_back(i);
+  }
+  std::size_t joined = 0;
+  for (std::size_t i : near) {
+    if (joinable && !joinable(from, trajectory_[i].position)) continue;
+    g.addEdge(s, i);
+    ++joined;
+  }
+  if (joined == 0) {
+    for (std::size_t i : near) g.addEdge(s, i);  // none admitted: as before, the nearest ones
   }
   const ShortestPathTree tree = shortestPaths(g.graph, s);
   std::optional<std::size_t> best;

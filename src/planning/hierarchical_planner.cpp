@@ -239,8 +239,16 @@ void HierarchicalPlanner::updateGlobalGraph(const PlanarPose& robot, const Terra
       r->status = PlannerStatus::kDeployment;
       break;
     case Decision::kNoPath:
-      r->repositioning = global_.repositioningPath(robot.position, config_.deployment.w_length,
-                                                   nullptr, detector_.commitment());
+      // The drone's way to its trajectory is checked in 3D (from a loft the nearest trajectory
+      // node is down the shaft, past its rim); the ground's repositioning path is checked by
+      // the observed-floor rule below.
+      r->repositioning = global_.repositioningPath(
+          robot.position, config_.deployment.w_length, nullptr, detector_.commitment(),
+          config_.mode == PlannerMode::kAerial
+              ? GlobalGraph::JoinRule([&](const Vec3d& from, const Vec3d& to) {
+                  return local_builder_.rootEdgeAllowed(from, to, nullptr, volume);
+                })
+              : GlobalGraph::JoinRule());
       // Stay with this target next cycle too, unless a local path leads on near it.
       detector_.commitTo(r->repositioning ? std::optional<Vec3d>(r->repositioning->back())
                                           : std::nullopt);

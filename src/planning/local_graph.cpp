@@ -4,6 +4,7 @@
 #include "marsupial_explorer/planning/point_index.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +23,7 @@ void LocalGraphConfig::validate() const {
   check(root_neighbour_radius_m, GE, neighbour_radius_m, "root_neighbour_radius_m");
   if (sample_lattice_m != 0.0) check(sample_lattice_m, GT, min_node_spacing_m, "sample_lattice_m");
   check(max_neighbours, GE, 1, "max_neighbours");
+  check(passage_width_m, GE, 0.0, "passage_width_m");
   check(collision_radius_m, GT, 0.0, "collision_radius_m");
   check(node_height_m, GT, 0.0, "node_height_m");
   checkInRange(max_edge_slope_rad, 0.0, M_PI / 2, "max_edge_slope_rad");
@@ -126,6 +128,80 @@ bool LocalGraphBuilder::rootEdgeAllowed(const Vec3d& root, const Vec3d& b,
   return volume.isSegmentFree(root, out, 0.5 * r) && edgeClear(out, b, volume);
 }
 
+// Spacing test on a hash grid of cell = spacing: only the 27 neighbouring cells are checked.
+class LocalGraphBuilder::SpacingGrid {
+ public:
+  explicit SpacingGrid(double cell) : cell_(cell) {}
+  void add(const Vec3d& p, std::size_t index) { buckets_.emplace(key(p), index); }
+  bool tooClose(const Vec3d& p, const std::vector<GraphNode>& nodes) const {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto range = buckets_.equal_range(key(p + cell_ * Vec3d(dx, dy, dz)));
+          for (auto it = range.first; it != range.second; ++it) {
+            if ((nodes[it->second].position - p).norm() < cell_) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  std::uint64_t key(const Vec3d& p) const {
+    const Eigen::Vector3i k = (p / cell_).array().floor().cast<int>();
+    return (static_cast<std::uint64_t>(k.x() & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(k.y() & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(k.z() & 0x1FFFFF);
+  }
+  double cell_;
+  std::unordered_multimap<std::uint64_t, std::size_t> buckets_;
+};
+
+void LocalGraphBuilder::followPassages(const PlanarPose& robot, const VolumetricMap& volume,
+                                       const SpacingGrid& spacing, IndexedGraph* g,
+                                       const std::function<void(const Vec3d&)>& add) {
+  const double width = config_.passage_width_m;
+  if (!(width > 0.0)) return;
+  const double step =
+      config_.sample_lattice_m > 0.0 ? config_.sample_lattice_m : config_.min_node_spacing_m * 1.25;
+  const double r = config_.collision_radius_m;
+  const Vec3d extent(config_.half_extent_xy_m, config_.half_extent_xy_m, config_.half_extent_z_m);
+  const auto inBox = [&](const Vec3d& p) {
+    return ((p - robot.position).cwiseAbs() - extent).maxCoeff() <= 1e-9;
+  };
+  // The free span of the body's centre through p along axis b, counted in steps up to `width`.
+  const auto span = [&](const Vec3d& p, int b) {
+    double s = 0.0;
+    for (const double sign : {1.0, -1.0}) {
+      for (int k = 1; s < width; ++k) {
+        if (!volume.isFree(p + sign * k * step * Vec3d::Unit(b), r)) break;
+        s += step;
+      }
+    }
+    return s;
+  };
+  const std::size_t sampled = g->nodes.size();  // the walks' own nodes are not walked from
+  for (std::size_t i = 1; i < sampled; ++i) {
+    const Vec3d p = g->nodes[i].position;
+    // Narrow along an axis: its free span is under `width` (the first wide one ends the test).
+    std::array<bool, 3> narrow{false, false, false};
+    int n_narrow = 0;
+    for (int b = 0; b < 3 && n_narrow >= b - 1; ++b) n_narrow += narrow[b] = span(p, b) < width;
+    if (n_narrow < 2) continue;
+    for (int a = 0; a < 3; ++a) {
+      // A passage along axis a: narrow along both other axes.
+      if (!narrow[(a + 1) % 3] || !narrow[(a + 2) % 3]) continue;
+      for (const double sign : {1.0, -1.0}) {
+        for (Vec3d q = p + sign * step * Vec3d::Unit(a); inBox(q);
+             q += sign * step * Vec3d::Unit(a)) {
+          if (static_cast<int>(g->nodes.size()) > config_.max_nodes) return;
+          if (insideAny(keep_outs_, q) || !volume.isFree(q, r)) break;
+          if (!spacing.tooClose(q, g->nodes)) add(q);
+        }
+      }
+    }
+  }
+}
+
 IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap* terrain,
                                       const VolumetricMap& volume, std::uint64_t* next_id) {
   if (config_.mode == PlannerMode::kGround && terrain == nullptr) {
@@ -144,38 +220,22 @@ IndexedGraph LocalGraphBuilder::build(const PlanarPose& robot, const TerrainMap*
   }
   g.addNode(root);
 
-  // Spacing test on a hash grid of cell = spacing: only the 27 neighbouring cells are checked.
-  const double cell = config_.min_node_spacing_m;
-  auto key = [cell](const Vec3d& p) {
-    const Eigen::Vector3i k = (p / cell).array().floor().cast<int>();
-    return (static_cast<std::uint64_t>(k.x() & 0x1FFFFF) << 42) |
-           (static_cast<std::uint64_t>(k.y() & 0x1FFFFF) << 21) |
-           static_cast<std::uint64_t>(k.z() & 0x1FFFFF);
-  };
-  std::unordered_multimap<std::uint64_t, std::size_t> buckets;
-  auto tooClose = [&](const Vec3d& p) {
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto range = buckets.equal_range(key(p + cell * Vec3d(dx, dy, dz)));
-          for (auto it = range.first; it != range.second; ++it) {
-            if ((g.nodes[it->second].position - p).norm() < cell) return true;
-          }
-        }
-    return false;
-  };
-  buckets.emplace(key(root.position), 0);
-
-  const int attempts = config_.attempts_per_node * config_.max_nodes;
-  for (int i = 0; i < attempts && static_cast<int>(g.nodes.size()) <= config_.max_nodes; ++i) {
-    Vec3d p;
-    if (!sample(robot, terrain, volume, &p) || tooClose(p)) continue;
+  SpacingGrid spacing(config_.min_node_spacing_m);
+  spacing.add(root.position, 0);
+  const auto addSample = [&](const Vec3d& p) {
     GraphNode n;
     n.id = NodeId((*next_id)++);
     n.position = p;
     n.yaw = std::atan2(p.y() - robot.position.y(), p.x() - robot.position.x());
-    buckets.emplace(key(p), g.addNode(n));
+    spacing.add(p, g.addNode(n));
+  };
+  const int attempts = config_.attempts_per_node * config_.max_nodes;
+  for (int i = 0; i < attempts && static_cast<int>(g.nodes.size()) <= config_.max_nodes; ++i) {
+    Vec3d p;
+    if (!sample(robot, terrain, volume, &p) || spacing.tooClose(p, g.nodes)) continue;
+    addSample(p);
   }
+  if (config_.mode == PlannerMode::kAerial) followPassages(robot, volume, spacing, &g, addSample);
 
   std::vector<Vec3d> positions;
   positions.reserve(g.nodes.size());

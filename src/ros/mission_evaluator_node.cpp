@@ -10,6 +10,7 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -52,6 +53,15 @@ MissionEvaluatorNode::MissionEvaluatorNode(ros::NodeHandle& nh, ros::NodeHandle&
     CoverageSensor& s = c.coverage.sensor[r];
     const std::string k = std::string(evalRobotName(static_cast<EvalRobot>(r))) + "/";
     std::vector<double> offset{s.offset_B_m.x(), s.offset_B_m.y(), s.offset_B_m.z()};
+    // The simulated robot's fan, where the launch hands the evaluator mission_sim's parameters
+    // (sim/, sim_mission.launch): one statement of each sensor. Its rays keep their density.
+    const double fov_deg = s.vertical_fov_deg;
+    p.optional("sim/" + k + "lidar/vertical_fov_deg", &s.vertical_fov_deg)
+        .optional("sim/" + k + "lidar/vertical_center_deg", &s.vertical_center_deg);
+    if (s.vertical_fov_deg != fov_deg && std::isfinite(s.vertical_fov_deg) && fov_deg > 0.0) {
+      s.rays_vertical = std::max(
+          1, static_cast<int>(std::lround(s.rays_vertical * s.vertical_fov_deg / fov_deg)));
+    }
     p.optional(k + "sensor_offset_m", &offset)
         .optional(k + "max_range_m", &s.max_range_m)
         .optional(k + "vertical_fov_deg", &s.vertical_fov_deg)

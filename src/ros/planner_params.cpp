@@ -32,6 +32,7 @@ void readPlannerParams(ParamReader* p, GraphPlannerParams* out) {
       .optional("local_graph/node_height_m", &l.node_height_m)
       .optional("local_graph/max_edge_slope_rad", &l.max_edge_slope_rad)
       .optional("local_graph/sample_lattice_m", &l.sample_lattice_m)
+      .optional("local_graph/passage_width_m", &l.passage_width_m)
       .optional("local_graph/floor_radius_m", &l.floor.radius_m)
       .optional("local_graph/floor_max_rise_m", &l.floor.max_rise_m)
       .optional("local_graph/floor_min_trav", &l.floor.min_trav)

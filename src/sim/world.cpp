@@ -183,8 +183,12 @@ bool World::cellOf(const Vec3d& p, Vec3i* cell) const {
   return true;
 }
 
+std::size_t World::cellKey(const Vec3i& c) const {
+  return (static_cast<std::size_t>(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
+}
+
 std::vector<int> World::cellPrimitives(const Vec3i& c) const {
-  const std::size_t k = (static_cast<std::size_t>(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
+  const std::size_t k = cellKey(c);
   return std::vector<int>(cell_index_.begin() + cell_begin_[k],
                           cell_index_.begin() + cell_begin_[k + 1]);
 }
@@ -270,8 +274,7 @@ std::optional<Hit> World::raycast(const Vec3d& origin, const Vec3d& direction,
   int cover_prim = -1;
   while (true) {
     if (t_cell_enter > max_range_m) return std::nullopt;
-    const std::size_t k =
-        (static_cast<std::size_t>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
+    const std::size_t k = cellKey(cell);
     bool new_carve = false;
     for (std::uint32_t j = cell_begin_[k]; j < cell_begin_[k + 1]; ++j) {
       const std::uint32_t p = cell_index_[j];
@@ -375,9 +378,15 @@ bool World::ballFree(const Vec3d& c, double r) const {
     const Primitive& q = prims_[s];
     if (q.aabb.distance(c) < r && q.signedDistance(c) < r) return false;
   }
+  // Inside a carved volume: only the primitives of p's grid cell can contain it (outside the
+  // grid, which holds every carved volume and a margin, is rock).
   const auto carved = [&](const Vec3d& p) {
-    for (int k : carves_) {
-      if (prims_[k].contains(p)) return true;
+    Vec3i cell;
+    if (!cellOf(p, &cell)) return false;
+    const std::size_t k = cellKey(cell);
+    for (std::uint32_t j = cell_begin_[k]; j < cell_begin_[k + 1]; ++j) {
+      const Primitive& q = prims_[cell_index_[j]];
+      if (q.role == Primitive::Role::kCarve && q.contains(p)) return true;
     }
     return false;
   };

@@ -35,6 +35,17 @@ void takeOff(AerialDriver* d, const Transform& T_W_G) {
   runUntil(d, AerialState::kFlying, 20.0, T_W_G);
 }
 
+/// Sets `wp` as the way point and steps until the drone is within its goal tolerance of it or
+/// `t_max` has passed; true if it got there.
+bool flyTo(AerialDriver* d, const Vec3d& wp, const Transform& T_W_G, double t_max = 40.0) {
+  const double tolerance = d->config().goal_tolerance_m;
+  d->setWaypoint(wp);
+  for (double t = 0; t < t_max && (d->pose().translation() - wp).norm() > tolerance; t += kDt) {
+    d->step(kDt, T_W_G);
+  }
+  return (d->pose().translation() - wp).norm() <= tolerance;
+}
+
 TEST(AerialDriver, RidesOnTheGroundRobotUntilLaunched) {
   const World w = corridor();
   AerialDriverConfig c;
@@ -214,12 +225,7 @@ TEST(AerialDriver, FliesOverTheStairsThatStopTheHusky) {
   takeOff(&d, T);
   for (const Vec3d& wp :
        {Vec3d(32, 0, 3.0), Vec3d(34, 0, 4.0), Vec3d(40, 0, 4.2), Vec3d(47, 0, 4.2)}) {
-    d.setWaypoint(wp);
-    for (double t = 0; t < 40 && (d.pose().translation() - wp).norm() > c.goal_tolerance_m;
-         t += kDt) {
-      d.step(kDt, T);
-    }
-    EXPECT_LT((d.pose().translation() - wp).norm(), c.goal_tolerance_m) << d.message();
+    EXPECT_TRUE(flyTo(&d, wp, T)) << d.message();
   }
   EXPECT_EQ(d.refusedSteps(), 0u);
   EXPECT_GE(d.minClearanceM(), c.radius_m + c.clearance_margin_m);
@@ -239,12 +245,7 @@ TEST(AerialDriver, ClimbsFromATunnelUpAShaft) {
   AerialDriver d(w, c, T);
   takeOff(&d, T);
   for (const Vec3d& wp : {Vec3d(5, 0, 1.5), Vec3d(5, 0, 5.5)}) {
-    d.setWaypoint(wp);
-    for (double t = 0; t < 40 && (d.pose().translation() - wp).norm() > c.goal_tolerance_m;
-         t += kDt) {
-      d.step(kDt, T);
-    }
-    EXPECT_LT((d.pose().translation() - wp).norm(), c.goal_tolerance_m) << d.message();
+    EXPECT_TRUE(flyTo(&d, wp, T)) << d.message();
   }
   EXPECT_GT(d.pose().translation().z(), 5.0);
 }

@@ -76,6 +76,34 @@ TEST(GlobalGraph, RepositioningPathFollowsTheTrajectoryToTheBestFrontier) {
   EXPECT_FALSE(GlobalGraph(GlobalGraphConfig{}).repositioningPath(Vec3d::Zero(), 0.1));
 }
 
+TEST(GlobalGraph, TheWayToTheTrajectoryIsOneTheJoinRuleAdmits) {
+  // A drone's trajectory up a shaft (x = 0) and across a loft (z = 6); it hovers in the loft at
+  // (1, 0, 5.6), beside the shaft's mouth: the nearest trajectory node is down the shaft past the
+  // rim (no straight way), the loft's are a free way back.
+  GlobalGraph g(GlobalGraphConfig{});
+  std::uint64_t next = 1;
+  for (int z = 0; z <= 6; ++z) g.addRobotPosition(Vec3d(0, 0, z), &next);
+  for (int x = 1; x <= 3; ++x) g.addRobotPosition(Vec3d(x, 0, 6), &next);
+  g.addFrontiers({frontier(100, Vec3d(0, 1, 0), 0.9f)});  // at the shaft's foot
+  const Vec3d hover(1.0, 0.0, 5.6);
+  const GlobalGraph::JoinRule loft_only = [](const Vec3d&, const Vec3d& to) {
+    return to.z() > 5.5;
+  };
+  const auto checked = g.repositioningPath(hover, 0.01, nullptr, {}, loft_only);
+  ASSERT_TRUE(checked.has_value());
+  ASSERT_GE(checked->size(), 2u);
+  EXPECT_GT((*checked)[1].z(), 5.5);  // first to the loft's trajectory, then down the shaft
+  EXPECT_TRUE(checked->back().isApprox(Vec3d(0, 1, 0)));
+  const auto unchecked = g.repositioningPath(hover, 0.01);
+  ASSERT_TRUE(unchecked.has_value());
+  EXPECT_LT((*unchecked)[1].z(), 5.5);  // straight down past the rim
+  // A rule that admits nothing leaves the old joins (the robot is not frozen in place).
+  const auto none = g.repositioningPath(hover, 0.01, nullptr, {},
+                                        [](const Vec3d&, const Vec3d&) { return false; });
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(*none, *unchecked);
+}
+
 GraphNode routeNode(std::uint64_t id, const Vec3d& p) {
   GraphNode n;
   n.id = NodeId(id);

@@ -12,6 +12,7 @@
 #include "marsupial_explorer/sim/ground_truth.h"
 #include "marsupial_explorer/sim/world.h"
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +93,10 @@ class AerialDriver {
   double takeoff_z_ = 0.0;
   double flight_time_s_ = 0.0, distance_m_ = 0.0, max_speed_ = 0.0;
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
+  //! the clearance of the pose it was computed at (tryMove's last step), so allowed() does not
+  //! compute it again while the drone stays inside the margin
+  mutable Vec3d clearance_at_ = Vec3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable double clearance_here_m_ = 0.0;
   std::size_t refused_steps_ = 0;
   bool blocked_ = false, sliding_ = false;
   std::string message_ = "mounted";

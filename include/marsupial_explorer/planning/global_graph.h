@@ -55,12 +55,18 @@ class GlobalGraph {
   /// Trajectory chain + frontiers, each frontier linked through its route (nodes shared by two
   /// routes, by id, appear once) or, without one, to its nearest trajectory node.
   IndexedGraph graph() const;
+  /// A straight way from the robot to a trajectory node (the map's collision rule), or null.
+  using JoinRule = std::function<bool(const Vec3d& from, const Vec3d& to)>;
   /// Shortest path along the graph from the trajectory node nearest to `from` to the frontier
   /// with the best gain − w_length·distance (+ the commitment's bonus for a frontier near the goal
-  /// followed last cycle); nullopt when there are no frontiers.
+  /// followed last cycle); nullopt when there are no frontiers. `from` joins the trajectory nodes
+  /// about as near as the nearest; with `joinable`, only those it admits (the trajectory's own
+  /// chain was flown or driven, the robot's straight way to it was not: from a loft beside a
+  /// shaft's mouth the nearest node is down the shaft, past its rim), unless it admits none.
   std::optional<Path3d> repositioningPath(const Vec3d& from, double w_length,
                                           std::vector<NodeId>* node_ids = nullptr,
-                                          const GoalCommitment& commitment = {}) const;
+                                          const GoalCommitment& commitment = {},
+                                          const JoinRule& joinable = nullptr) const;
 
  private:
   struct Kept {

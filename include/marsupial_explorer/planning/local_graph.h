@@ -8,6 +8,7 @@
 #include "marsupial_explorer/planning/map_interfaces.h"
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -50,6 +51,16 @@ struct LocalGraphConfig {
   //! the gain cache reuses their Φ while their frustum is unchanged [m]; 0 = no lattice.
   //! Keep it above min_node_spacing_m.
   double sample_lattice_m = 0.5;
+  //! aerial: a sampled node where the free span of the body's centre across an axis is below
+  //! this along both other axes (a shaft, for the vertical axis; a crawlway or a window, for a
+  //! level one) gets nodes along that axis at lattice spacing, each way as far as the space is
+  //! free. Uniform samples fill space by its volume, so a shaft whose free column is a square
+  //! metre or two across (the drone's centre stays 0.5 m off its wall) holds a node every metre
+  //! or so, and a gap over neighbour_radius_m breaks its chain (held-out 2078: the drone's graph
+  //! reached 5.5 m up a 6.5 m shaft, its top node stood alone, the drone turned back). A tunnel
+  //! the drone's centre can cross by this much in both directions is open space. [m], >= 0;
+  //! 0 = off.
+  double passage_width_m = 0.0;
   //! neighbours by testing every pair instead of the kd-tree (the benchmark's baseline)
   bool brute_force_neighbours = false;
   void validate() const;
@@ -90,8 +101,14 @@ class LocalGraphBuilder {
   const std::vector<KeepOut>& keepOuts() const { return keep_outs_; }
 
  private:
+  class SpacingGrid;
   bool sample(const PlanarPose& robot, const TerrainMap* terrain, const VolumetricMap& volume,
               Vec3d* out);
+  /// Aerial: nodes along the narrow passages the sampled nodes of `g` stand in
+  /// (passage_width_m), each passed to `add`.
+  void followPassages(const PlanarPose& robot, const VolumetricMap& volume,
+                      const SpacingGrid& spacing, IndexedGraph* g,
+                      const std::function<void(const Vec3d&)>& add);
 
   bool edgeClear(const Vec3d& a, const Vec3d& b, const VolumetricMap& volume) const;
   /// Ground mode: the floor check of a–b (node positions), or true when it is off.

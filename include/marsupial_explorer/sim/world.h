@@ -142,6 +142,7 @@ class World {
   struct Event;
   Hit makeHit(int prim, bool carve_exit, double t, const Ray& ray) const;
   std::vector<int> cellPrimitives(const Vec3i& cell) const;
+  std::size_t cellKey(const Vec3i& cell) const;  //!< index of a cell in cell_begin_
   bool cellOf(const Vec3d& p, Vec3i* cell) const;
 
   Config config_;
