@@ -71,9 +71,8 @@
     <param name="report_dir" value="$(arg report_dir)"/>
     <param name="mission_duration_s" value="$(arg duration_s)"/>
     <param name="exit_on_end" value="$(arg exit_on_end)"/>
-    <!-- the simulated LiDARs' fans, stated once (docs/mission_evaluator.md) -->
-    <rosparam command="load" file="$(find marsupial_explorer)/config/mission/mission_sim.yaml"
-              ns="sim"/>
+    <!-- the simulated LiDARs' fans are mission_sim's (docs/mission_evaluator.md) -->
+    <param name="sim_node" value="/mission_sim"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="mission_rviz"

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 namespace me {
 namespace {
@@ -49,15 +50,22 @@ MissionEvaluatorNode::MissionEvaluatorNode(ros::NodeHandle& nh, ros::NodeHandle&
   base_frame_[0] = "ground/base_link";
   base_frame_[1] = "aerial/base_link";
   p.optional("ground/base_frame", &base_frame_[0]).optional("aerial/base_frame", &base_frame_[1]);
+  std::string sim_node;
+  p.optional("sim_node", &sim_node);
+  std::optional<ParamReader> sim;
+  if (!sim_node.empty()) sim.emplace(ros::NodeHandle(sim_node));
   for (int r = 0; r < kNumEvalRobots; ++r) {
     CoverageSensor& s = c.coverage.sensor[r];
     const std::string k = std::string(evalRobotName(static_cast<EvalRobot>(r))) + "/";
     std::vector<double> offset{s.offset_B_m.x(), s.offset_B_m.y(), s.offset_B_m.z()};
-    // The simulated robot's fan, where the launch hands the evaluator mission_sim's parameters
-    // (sim/, sim_mission.launch): one statement of each sensor. Its rays keep their density.
+    // The simulated robot's fan, read from the simulator's own parameters where the launch
+    // names its node (sim_node, sim_mission.launch): one statement of each sensor. Its rays keep
+    // their density per degree.
     const double fov_deg = s.vertical_fov_deg;
-    p.optional("sim/" + k + "lidar/vertical_fov_deg", &s.vertical_fov_deg)
-        .optional("sim/" + k + "lidar/vertical_center_deg", &s.vertical_center_deg);
+    if (sim) {
+      sim->optional(k + "lidar/vertical_fov_deg", &s.vertical_fov_deg)
+          .optional(k + "lidar/vertical_center_deg", &s.vertical_center_deg);
+    }
     if (s.vertical_fov_deg != fov_deg && std::isfinite(s.vertical_fov_deg) && fov_deg > 0.0) {
       s.rays_vertical = std::max(
           1, static_cast<int>(std::lround(s.rays_vertical * s.vertical_fov_deg / fov_deg)));
