@@ -50,6 +50,37 @@ std::uint64_t parseCount(const std::string& path, const std::string& key, const 
   return n;
 }
 
+/// The FIELDS with their SIZE, TYPE and COUNT (equal lengths), laid out in h's point record.
+void addFields(const std::string& path, const std::vector<std::string>& names,
+               const std::vector<std::string>& sizes, const std::vector<std::string>& types,
+               const std::vector<std::string>& counts, PcdHeader* hp) {
+  PcdHeader& h = *hp;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    PcdField f;
+    f.name = names[i];
+    const std::uint64_t size = parseCount(path, "SIZE", sizes[i]);
+    f.type = types[i].size() == 1 ? types[i][0] : '?';
+    f.count = parseCount(path, "COUNT", counts[i]);
+    const bool size_ok = size == 1 || size == 2 || size == 4 || size == 8;
+    if (!size_ok || (f.type != 'I' && f.type != 'U' && f.type != 'F') ||
+        (f.type == 'F' && size < 4) || f.count < 1 || f.count > kMaxPointBytes) {
+      throw CloudFileError(path, "PCD field '" + f.name + "' has SIZE " + sizes[i] + " TYPE " +
+                                     types[i] + " COUNT " + counts[i] +
+                                     " (expected SIZE 1/2/4/8, TYPE I/U/F, COUNT >= 1)");
+    }
+    f.size = static_cast<int>(size);
+    f.offset = h.point_bytes;
+    f.first = h.values;
+    h.point_bytes += size * f.count;
+    h.values += f.count;
+    if (h.point_bytes > kMaxPointBytes) {
+      throw CloudFileError(path,
+                           "PCD point size exceeds " + std::to_string(kMaxPointBytes) + " bytes");
+    }
+    h.fields.push_back(f);
+  }
+}
+
 /// The header lines up to and including DATA; throws on anything that is not a PCD header.
 PcdHeader parseHeader(const std::string& path, const std::string& head) {
   PcdHeader h;
@@ -114,30 +145,7 @@ PcdHeader parseHeader(const std::string& path, const std::string& head) {
     throw CloudFileError(path, "PCD header FIELDS, SIZE, TYPE and COUNT differ in length");
   }
   if (!have_width) throw CloudFileError(path, "PCD header has no WIDTH");
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    PcdField f;
-    f.name = names[i];
-    const std::uint64_t size = parseCount(path, "SIZE", sizes[i]);
-    f.type = types[i].size() == 1 ? types[i][0] : '?';
-    f.count = parseCount(path, "COUNT", counts[i]);
-    const bool size_ok = size == 1 || size == 2 || size == 4 || size == 8;
-    if (!size_ok || (f.type != 'I' && f.type != 'U' && f.type != 'F') ||
-        (f.type == 'F' && size < 4) || f.count < 1 || f.count > kMaxPointBytes) {
-      throw CloudFileError(path, "PCD field '" + f.name + "' has SIZE " + sizes[i] + " TYPE " +
-                                     types[i] + " COUNT " + counts[i] +
-                                     " (expected SIZE 1/2/4/8, TYPE I/U/F, COUNT >= 1)");
-    }
-    f.size = static_cast<int>(size);
-    f.offset = h.point_bytes;
-    f.first = h.values;
-    h.point_bytes += size * f.count;
-    h.values += f.count;
-    if (h.point_bytes > kMaxPointBytes) {
-      throw CloudFileError(path,
-                           "PCD point size exceeds " + std::to_string(kMaxPointBytes) + " bytes");
-    }
-    h.fields.push_back(f);
-  }
+  addFields(path, names, sizes, types, counts, &h);
   if (h.width > 0x7fffffff || h.height > 0x7fffffff) {
     throw CloudFileError(path, "PCD WIDTH or HEIGHT is larger than 2^31 - 1");
   }

@@ -17,8 +17,38 @@ struct Run {
 
 constexpr int kDx[4] = {1, -1, 0, 0};
 constexpr int kDy[4] = {0, 0, 1, -1};
+constexpr int kUnset = std::numeric_limits<int>::max();
 
 }  // namespace
+
+/// The free runs of every column (bottom up), and how they join their four neighbours.
+struct FreeSpaceGrid::Runs {
+  std::vector<Run> runs;
+  std::vector<std::uint32_t> begin;      //!< per column, its first run; one more at the end
+  std::vector<std::uint32_t> column_of;  //!< per run, its column
+  std::vector<std::uint8_t> seed;        //!< per run: a floor the ground robot reaches
+  int dims_x = 0, dims_y = 0;
+  double clearance_m = 0.0;
+
+  std::size_t size() const { return runs.size(); }
+  bool connected(std::size_t a, std::size_t b) const {
+    return std::min(runs[a].z1, runs[b].z1) - std::max(runs[a].z0, runs[b].z0) >= clearance_m;
+  }
+  /// fn(neighbour run) for every run of the four neighbouring columns that r joins.
+  template <typename Fn>
+  void forNeighbours(std::size_t r, Fn&& fn) const {
+    const std::size_t c = column_of[r];
+    const int ix = static_cast<int>(c % dims_x), iy = static_cast<int>(c / dims_x);
+    for (int d = 0; d < 4; ++d) {
+      const int jx = ix + kDx[d], jy = iy + kDy[d];
+      if (jx < 0 || jy < 0 || jx >= dims_x || jy >= dims_y) continue;
+      const std::size_t nc = static_cast<std::size_t>(jy) * dims_x + jx;
+      for (std::uint32_t nr = begin[nc]; nr < begin[nc + 1]; ++nr) {
+        if (connected(r, nr)) fn(nr);
+      }
+    }
+  }
+};
 
 void FreeSpaceGrid::Config::validate() const {
   check(voxel_size_m, GT, 0.0, "voxel_size_m");
@@ -38,76 +68,90 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
     dims_[a] = std::max(1, static_cast<int>(std::ceil((b.max[a] - b.min[a]) / s)));
   }
   vol_ = s * s * s;
-  const std::size_t columns = static_cast<std::size_t>(dims_.x()) * dims_.y();
+  const Runs runs = columnRuns(world, reach);
+  std::vector<int> steps;
+  std::vector<std::uint32_t> root;
+  flyerSteps(runs, &steps, &root);
+  std::vector<std::uint8_t> beyond(runs.size(), 0);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const bool fits = runs.runs[r].z1 - runs.runs[r].z0 >= config_.aerial_clearance_m;
+    beyond[r] = fits && (steps[r] == kUnset || steps[r] * s >= config_.deployment_depth_m - 1e-9);
+  }
+  const std::vector<std::int32_t> run_region = beyondRegions(runs, beyond);
+  classifyVoxels(runs, beyond, run_region);
+  const std::vector<std::int32_t> renumber = dropSmallRegions();
+  // Where the shortest ways into the kept regions start.
+  std::vector<std::uint8_t> is_root(runs.size(), 0);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (run_region[r] >= 0 && renumber[run_region[r]] >= 0 && steps[r] != kUnset) {
+      is_root[root[r]] = 1;
+    }
+  }
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (!is_root[r]) continue;
+    const std::size_t c = runs.column_of[r];
+    beyond_roots_W_.emplace_back(origin_.x() + (static_cast<double>(c % dims_.x()) + 0.5) * s,
+                                 origin_.y() + (static_cast<double>(c / dims_.x()) + 0.5) * s,
+                                 runs.runs[r].z0);
+  }
+}
 
-  // 1. The free runs of every column, and which floors the ground robot reaches.
-  std::vector<Run> runs;
-  std::vector<std::uint32_t> begin(columns + 1, 0);
-  std::vector<std::uint8_t> seed;
+FreeSpaceGrid::Runs FreeSpaceGrid::columnRuns(const World& world,
+                                              const ReachabilityMap& reach) const {
+  const double s = config_.voxel_size_m;
+  const std::size_t columns = static_cast<std::size_t>(dims_.x()) * dims_.y();
+  Runs out;
+  out.dims_x = dims_.x();
+  out.dims_y = dims_.y();
+  out.clearance_m = config_.aerial_clearance_m;
+  out.begin.assign(columns + 1, 0);
   for (int iy = 0; iy < dims_.y(); ++iy) {
     for (int ix = 0; ix < dims_.x(); ++ix) {
       const std::size_t c = static_cast<std::size_t>(iy) * dims_.x() + ix;
-      begin[c] = static_cast<std::uint32_t>(runs.size());
+      out.begin[c] = static_cast<std::uint32_t>(out.runs.size());
       const double x = origin_.x() + (ix + 0.5) * s, y = origin_.y() + (iy + 0.5) * s;
       for (const GroundLevel& g : world.groundLevels(x, y)) {
-        runs.push_back({static_cast<float>(g.z_m), static_cast<float>(g.z_m + g.clearance_m)});
-        seed.push_back(reach.stateAt(Vec3d(x, y, g.z_m), 0.15) ==
-                       ReachabilityMap::State::kReachable);
+        out.runs.push_back({static_cast<float>(g.z_m), static_cast<float>(g.z_m + g.clearance_m)});
+        out.seed.push_back(reach.stateAt(Vec3d(x, y, g.z_m), 0.15) ==
+                           ReachabilityMap::State::kReachable);
+        out.column_of.push_back(static_cast<std::uint32_t>(c));
       }
     }
   }
-  begin[columns] = static_cast<std::uint32_t>(runs.size());
-  auto connected = [&](std::size_t a, std::size_t b2) {
-    return std::min(runs[a].z1, runs[b2].z1) - std::max(runs[a].z0, runs[b2].z0) >=
-           config_.aerial_clearance_m;
-  };
-  auto forNeighbours = [&](std::size_t r, std::size_t c, auto&& fn) {
-    const int ix = static_cast<int>(c % dims_.x()), iy = static_cast<int>(c / dims_.x());
-    for (int d = 0; d < 4; ++d) {
-      const int jx = ix + kDx[d], jy = iy + kDy[d];
-      if (jx < 0 || jy < 0 || jx >= dims_.x() || jy >= dims_.y()) continue;
-      const std::size_t nc = static_cast<std::size_t>(jy) * dims_.x() + jx;
-      for (std::uint32_t nr = begin[nc]; nr < begin[nc + 1]; ++nr) {
-        if (connected(r, nr)) fn(nr, nc);
-      }
-    }
-  };
-  std::vector<std::uint32_t> column_of(runs.size());
-  for (std::size_t c = 0; c < columns; ++c) {
-    for (std::uint32_t r = begin[c]; r < begin[c + 1]; ++r)
-      column_of[r] = static_cast<std::uint32_t>(c);
-  }
+  out.begin[columns] = static_cast<std::uint32_t>(out.runs.size());
+  return out;
+}
 
-  // 2. Breadth-first distance from the reachable floors through free space a flyer fits.
-  constexpr int kUnset = std::numeric_limits<int>::max();
-  std::vector<int> steps(runs.size(), kUnset);
-  std::vector<std::uint32_t> root(runs.size(), 0);  // the reachable floor the way started from
+void FreeSpaceGrid::flyerSteps(const Runs& runs, std::vector<int>* steps,
+                               std::vector<std::uint32_t>* root) const {
+  // Breadth-first distance from the reachable floors through free space a flyer fits; root: the
+  // reachable floor the way started from.
+  steps->assign(runs.size(), kUnset);
+  root->assign(runs.size(), 0);
   std::deque<std::size_t> queue;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (seed[r]) {
-      steps[r] = 0;
-      root[r] = static_cast<std::uint32_t>(r);
+    if (runs.seed[r]) {
+      (*steps)[r] = 0;
+      (*root)[r] = static_cast<std::uint32_t>(r);
       queue.push_back(r);
     }
   }
   while (!queue.empty()) {
     const std::size_t r = queue.front();
     queue.pop_front();
-    forNeighbours(r, column_of[r], [&](std::size_t nr, std::size_t) {
-      if (steps[nr] != kUnset) return;
-      steps[nr] = steps[r] + 1;
-      root[nr] = root[r];
+    runs.forNeighbours(r, [&](std::size_t nr) {
+      if ((*steps)[nr] != kUnset) return;
+      (*steps)[nr] = (*steps)[r] + 1;
+      (*root)[nr] = (*root)[r];
       queue.push_back(nr);
     });
   }
-  std::vector<std::uint8_t> beyond(runs.size(), 0);
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    const bool fits = runs[r].z1 - runs[r].z0 >= config_.aerial_clearance_m;
-    beyond[r] = fits && (steps[r] == kUnset || steps[r] * s >= config_.deployment_depth_m - 1e-9);
-  }
+}
 
-  // 3. Connected regions beyond the barrier.
+std::vector<std::int32_t> FreeSpaceGrid::beyondRegions(const Runs& runs,
+                                                       const std::vector<std::uint8_t>& beyond) {
   std::vector<std::int32_t> run_region(runs.size(), -1);
+  std::deque<std::size_t> queue;
   for (std::size_t r0 = 0; r0 < runs.size(); ++r0) {
     if (!beyond[r0] || run_region[r0] >= 0) continue;
     const auto id = static_cast<std::int32_t>(region_voxels_.size());
@@ -117,25 +161,31 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
     while (!queue.empty()) {
       const std::size_t r = queue.front();
       queue.pop_front();
-      forNeighbours(r, column_of[r], [&](std::size_t nr, std::size_t) {
+      runs.forNeighbours(r, [&](std::size_t nr) {
         if (!beyond[nr] || run_region[nr] >= 0) return;
         run_region[nr] = id;
         queue.push_back(nr);
       });
     }
   }
+  return run_region;
+}
 
-  // 4. Voxels: free when the centre lies in a run; classified by that run.
+void FreeSpaceGrid::classifyVoxels(const Runs& runs, const std::vector<std::uint8_t>& beyond,
+                                   const std::vector<std::int32_t>& run_region) {
+  // A voxel is free when its centre lies in a run, classified by that run.
+  const double s = config_.voxel_size_m;
+  const std::size_t columns = static_cast<std::size_t>(dims_.x()) * dims_.y();
   flags_.assign(columns * dims_.z(), 0);
   region_.assign(flags_.size(), -1);
   for (std::size_t c = 0; c < columns; ++c) {
-    for (std::uint32_t r = begin[c]; r < begin[c + 1]; ++r) {
-      const int iz0 =
-          std::max(0, static_cast<int>(std::ceil((runs[r].z0 - origin_.z()) / s - 0.5)));
+    for (std::uint32_t r = runs.begin[c]; r < runs.begin[c + 1]; ++r) {
+      const Run& run = runs.runs[r];
+      const int iz0 = std::max(0, static_cast<int>(std::ceil((run.z0 - origin_.z()) / s - 0.5)));
       for (int iz = iz0; iz < dims_.z(); ++iz) {
         const double zc = origin_.z() + (iz + 0.5) * s;
-        if (zc >= runs[r].z1) break;
-        if (zc < runs[r].z0) continue;
+        if (zc >= run.z1) break;
+        if (zc < run.z0) continue;
         const std::size_t i = static_cast<std::size_t>(iz) * columns + c;
         flags_[i] = kFree | (beyond[r] ? kBeyond : 0);
         ++free_count_;
@@ -147,7 +197,10 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
       }
     }
   }
-  // 5. Regions too small to need a flyer go back to the ground side; the rest are renumbered.
+}
+
+std::vector<std::int32_t> FreeSpaceGrid::dropSmallRegions() {
+  // Regions too small to need a flyer go back to the ground side; the rest are renumbered.
   std::vector<std::int32_t> renumber(region_voxels_.size(), -1);
   std::vector<std::size_t> kept;
   for (std::size_t r = 0; r < region_voxels_.size(); ++r) {
@@ -165,20 +218,7 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
     }
   }
   region_voxels_ = std::move(kept);
-  // 6. Where the shortest ways into the kept regions start.
-  std::vector<std::uint8_t> is_root(runs.size(), 0);
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (run_region[r] >= 0 && renumber[run_region[r]] >= 0 && steps[r] != kUnset) {
-      is_root[root[r]] = 1;
-    }
-  }
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (!is_root[r]) continue;
-    const std::size_t c = column_of[r];
-    beyond_roots_W_.emplace_back(origin_.x() + (static_cast<double>(c % dims_.x()) + 0.5) * s,
-                                 origin_.y() + (static_cast<double>(c / dims_.x()) + 0.5) * s,
-                                 runs[r].z0);
-  }
+  return renumber;
 }
 
 std::vector<Vec3d> FreeSpaceGrid::barrierPoints(const std::vector<Vec3d>& boundary_W) const {

@@ -142,24 +142,8 @@ double MissionMetrics::distanceToBarrier(const Vec3d& p, Vec3d* nearest) const {
   return level ? best_level : best_any;
 }
 
-MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
-  MissionSummary s;
-  s.world = world_;
-  s.start_s = t_first_;
-  s.end_s = t_last_;
-  s.duration_s = t_last_ - t_first_;
-  s.notes = notes_;
-
-  // Deployment: the earliest zone.
-  s.zones = zones_.size();
-  if (!zones_.empty()) {
-    s.deployed = true;
-    s.deployment = *std::min_element(zones_.begin(), zones_.end(),
-                                     [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-    s.deployment_time_s = s.deployment.t_s - t_first_;
-    s.distance_to_barrier_m = distanceToBarrier(s.deployment.p_W, &s.nearest_barrier_W);
-  }
-
+void MissionMetrics::summarizeHandoff(MissionSummary* out) const {
+  MissionSummary& s = *out;
   // Handoff: the first accepted record, else the first record.
   const HandoffRecord* h = nullptr;
   for (const auto& r : handoffs_) {
@@ -192,7 +176,10 @@ MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
     s.map_source = map_source_;
   }
   if (s.map_bytes > 0.0) s.payload_to_map_ratio = s.payload_bytes / s.map_bytes;
+}
 
+void MissionMetrics::summarizeCoverage(const CoverageTracker& cov, MissionSummary* out) const {
+  MissionSummary& s = *out;
   // Coverage.
   const FreeSpaceGrid& g = cov.grid();
   s.voxel_size_m = g.config().voxel_size_m;
@@ -204,32 +191,53 @@ MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
   if (s.ground_m3 > 0.0) s.combined_to_ground_ratio = s.combined_m3 / s.ground_m3;
   s.beyond_aerial_m3 = cov.beyondExploredM3(EvalRobot::kAerial);
   if (s.beyond_m3 > 0.0) s.beyond_barrier_fraction = s.beyond_aerial_m3 / s.beyond_m3;
-  if (s.deployed) {
-    // The region beyond the barrier nearest the zone: the one the handoff was about.
-    const double step = g.config().voxel_size_m;
-    const int n = static_cast<int>(std::ceil(config_.region_search_m / step));
-    const Vec3i c = g.voxelOf(s.deployment.p_W);
-    double best = kNoValue;
-    for (int dz = -n; dz <= n; ++dz) {
-      for (int dy = -n; dy <= n; ++dy) {
-        for (int dx = -n; dx <= n; ++dx) {
-          const std::int64_t v = g.index(c + Vec3i(dx, dy, dz));
-          if (!g.isBeyondBarrier(v)) continue;
-          const double d = (g.center(v) - s.deployment.p_W).norm();
-          if (d <= config_.region_search_m && !(d >= best)) {
-            best = d;
-            s.deployment_region = g.region(v);
-          }
+  if (!s.deployed) return;
+  // The region beyond the barrier nearest the zone: the one the handoff was about.
+  const double step = g.config().voxel_size_m;
+  const int n = static_cast<int>(std::ceil(config_.region_search_m / step));
+  const Vec3i c = g.voxelOf(s.deployment.p_W);
+  double best = kNoValue;
+  for (int dz = -n; dz <= n; ++dz) {
+    for (int dy = -n; dy <= n; ++dy) {
+      for (int dx = -n; dx <= n; ++dx) {
+        const std::int64_t v = g.index(c + Vec3i(dx, dy, dz));
+        if (!g.isBeyondBarrier(v)) continue;
+        const double d = (g.center(v) - s.deployment.p_W).norm();
+        if (d <= config_.region_search_m && !(d >= best)) {
+          best = d;
+          s.deployment_region = g.region(v);
         }
       }
     }
-    if (s.deployment_region >= 0) {
-      const double voxels = static_cast<double>(g.regionVoxels(s.deployment_region));
-      s.deployment_region_m3 = voxels * g.voxelVolume();
-      s.deployment_region_fraction =
-          cov.regionExplored(EvalRobot::kAerial, s.deployment_region) / voxels;
-    }
   }
+  if (s.deployment_region >= 0) {
+    const double voxels = static_cast<double>(g.regionVoxels(s.deployment_region));
+    s.deployment_region_m3 = voxels * g.voxelVolume();
+    s.deployment_region_fraction =
+        cov.regionExplored(EvalRobot::kAerial, s.deployment_region) / voxels;
+  }
+}
+
+MissionSummary MissionMetrics::summarize(const CoverageTracker& cov) const {
+  MissionSummary s;
+  s.world = world_;
+  s.start_s = t_first_;
+  s.end_s = t_last_;
+  s.duration_s = t_last_ - t_first_;
+  s.notes = notes_;
+
+  // Deployment: the earliest zone.
+  s.zones = zones_.size();
+  if (!zones_.empty()) {
+    s.deployed = true;
+    s.deployment = *std::min_element(zones_.begin(), zones_.end(),
+                                     [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+    s.deployment_time_s = s.deployment.t_s - t_first_;
+    s.distance_to_barrier_m = distanceToBarrier(s.deployment.p_W, &s.nearest_barrier_W);
+  }
+
+  summarizeHandoff(&s);
+  summarizeCoverage(cov, &s);
 
   s.ground_stuck = !stuck_.empty();
   s.stuck_events = stuck_;

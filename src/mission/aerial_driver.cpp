@@ -170,29 +170,7 @@ bool AerialDriver::tryMove(const Vec3d& wanted) {
   return true;
 }
 
-void AerialDriver::step(double dt, const Transform& T_W_G) {
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("AerialDriver: dt must be > 0");
-  if (state_ == AerialState::kMounted) {
-    T_W_A_ = T_W_G * Eigen::Translation3d(config_.mount_xyz_m);
-    yaw_ = yawOf(T_W_G);
-    return;
-  }
-  if (state_ == AerialState::kLanded) {
-    vel_.setZero();
-    return;
-  }
-  const Vec3d p = T_W_A_.translation();
-  if (airborne()) {
-    flight_time_s_ += dt;
-    if (flight_time_s_ >= config_.endurance_s) {
-      state_ = AerialState::kLanding;
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "endurance of %.0f s spent: landing", config_.endurance_s);
-      message_ = where(buf, p);
-    }
-  }
-  // The velocity wanted in this state.
+std::optional<Vec3d> AerialDriver::wantedVelocity(const Vec3d& p) {
   Vec3d v_des = Vec3d::Zero();
   const double a = config_.max_accel_mps2;
   if (state_ == AerialState::kTakingOff) {
@@ -221,7 +199,7 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
       state_ = AerialState::kLanded;
       vel_.setZero();
       message_ = where("landed: endurance spent", p);
-      return;
+      return std::nullopt;
     }
     // Stop first, then descend.
     if (vel_.head<2>().norm() < 0.05) {
@@ -229,13 +207,11 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
           std::copysign(std::min(config_.max_vertical_mps, std::sqrt(2 * a * std::abs(dz))), dz);
     }
   }
-  Vec3d dv = v_des - vel_;
-  if (dv.norm() > a * dt) dv *= a * dt / dv.norm();
-  vel_ += dv;
-  if (vel_.norm() > config_.max_speed_mps) vel_ *= config_.max_speed_mps / vel_.norm();
+  return v_des;
+}
 
-  // Move in checked sub-steps. Landing descends onto the floor on purpose: no margin check.
-  const Vec3d delta = vel_ * dt;
+void AerialDriver::moveBy(const Vec3d& delta) {
+  // In checked sub-steps. Landing descends onto the floor on purpose: no margin check.
   const int n = std::max(1, static_cast<int>(std::ceil(delta.norm() / config_.max_substep_m)));
   for (int i = 0; i < n && delta.norm() > 0.0; ++i) {
     const Vec3d next = T_W_A_.translation() + delta / n;
@@ -247,6 +223,38 @@ void AerialDriver::step(double dt, const Transform& T_W_G) {
       break;
     }
   }
+}
+
+void AerialDriver::step(double dt, const Transform& T_W_G) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("AerialDriver: dt must be > 0");
+  if (state_ == AerialState::kMounted) {
+    T_W_A_ = T_W_G * Eigen::Translation3d(config_.mount_xyz_m);
+    yaw_ = yawOf(T_W_G);
+    return;
+  }
+  if (state_ == AerialState::kLanded) {
+    vel_.setZero();
+    return;
+  }
+  const Vec3d p = T_W_A_.translation();
+  if (airborne()) {
+    flight_time_s_ += dt;
+    if (flight_time_s_ >= config_.endurance_s) {
+      state_ = AerialState::kLanding;
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "endurance of %.0f s spent: landing", config_.endurance_s);
+      message_ = where(buf, p);
+    }
+  }
+  const std::optional<Vec3d> v_des = wantedVelocity(p);
+  if (!v_des) return;  // just landed
+  const double a = config_.max_accel_mps2;
+  Vec3d dv = *v_des - vel_;
+  if (dv.norm() > a * dt) dv *= a * dt / dv.norm();
+  vel_ += dv;
+  if (vel_.norm() > config_.max_speed_mps) vel_ *= config_.max_speed_mps / vel_.norm();
+  moveBy(vel_ * dt);
   max_speed_ = std::max(max_speed_, vel_.norm());
   // Face the horizontal motion, at most max_yaw_rate.
   if (vel_.head<2>().norm() > 0.1) {

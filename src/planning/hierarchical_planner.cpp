@@ -382,21 +382,13 @@ double HierarchicalPlanner::nodeGain(const GraphNode& node, const TerrainMap* te
   return up;
 }
 
-PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
-                                     const VolumetricMap& volume) {
-  const ScopedTimer total(nullptr);
-  footprint_memo_.clear();  // the maps may have changed since the last cycle
-  PlanResult r;
-  ScopedTimer stage(nullptr);
-  r.local = local_builder_.build(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr,
-                                 volume, &next_node_id_);
-  r.timing.local_graph_s = secondsSince(stage);
-
+ShortestPathTree HierarchicalPlanner::localFrontiers(const TerrainMap* terrain,
+                                                     const VolumetricMap& volume, PlanResult* r,
+                                                     std::vector<std::size_t>* frontiers) {
   const ScopedTimer gain_timer(nullptr);
-  std::vector<std::size_t> frontiers;
   overhead_only_.clear();
-  for (std::size_t i = 0; i < r.local.nodes.size(); ++i) {
-    GraphNode& node = r.local.nodes[i];
+  for (std::size_t i = 0; i < r->local.nodes.size(); ++i) {
+    GraphNode& node = r->local.nodes[i];
     bool overhead_only = false;
     node.volumetric_gain =
         static_cast<float>(i == 0 ? gains_.gain(node.position, node.yaw, volume)
@@ -404,40 +396,45 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
     node.is_frontier = i != 0 && gains_.isFrontier(node.volumetric_gain);
     if (node.is_frontier && overhead_only) overhead_only_.insert(node.id.value());
   }
-  r.timing.gains_s = secondsSince(gain_timer);
+  r->timing.gains_s = secondsSince(gain_timer);
 
   const ScopedTimer dijkstra_timer(nullptr);
-  ShortestPathTree tree = shortestPaths(r.local.graph, 0);
+  ShortestPathTree tree = shortestPaths(r->local.graph, 0);
   const auto reachableFrontiers = [&] {
-    frontiers.clear();
-    for (std::size_t i = 1; i < r.local.nodes.size(); ++i) {
-      if (r.local.nodes[i].is_frontier && tree.reachable(i)) frontiers.push_back(i);
+    frontiers->clear();
+    for (std::size_t i = 1; i < r->local.nodes.size(); ++i) {
+      if (r->local.nodes[i].is_frontier && tree.reachable(i)) frontiers->push_back(i);
     }
   };
   reachableFrontiers();
   // A root whose edges lead to no frontier while G_L has some reaches further: its nearest nodes
   // may all lie on one side (a tunnel's closed end behind the robot at the start), the way on
   // past the ring of floor its LiDAR has not seen.
-  if (frontiers.empty() && config_.mode == PlannerMode::kGround &&
-      std::any_of(r.local.nodes.begin(), r.local.nodes.end(),
+  if (frontiers->empty() && config_.mode == PlannerMode::kGround &&
+      std::any_of(r->local.nodes.begin(), r->local.nodes.end(),
                   [](const GraphNode& n) { return n.is_frontier; }) &&
-      local_builder_.reachFurtherFromRoot(&r.local, terrain, volume) > 0) {
-    tree = shortestPaths(r.local.graph, 0);
+      local_builder_.reachFurtherFromRoot(&r->local, terrain, volume) > 0) {
+    tree = shortestPaths(r->local.graph, 0);
     reachableFrontiers();
   }
-  r.frontier_count = frontiers.size();
-  std::stable_sort(frontiers.begin(), frontiers.end(), [&](std::size_t a, std::size_t b) {
-    return r.local.nodes[a].volumetric_gain > r.local.nodes[b].volumetric_gain;
+  r->frontier_count = frontiers->size();
+  std::stable_sort(frontiers->begin(), frontiers->end(), [&](std::size_t a, std::size_t b) {
+    return r->local.nodes[a].volumetric_gain > r->local.nodes[b].volumetric_gain;
   });
-  if (frontiers.size() > static_cast<std::size_t>(config_.max_frontier_paths)) {
-    frontiers.resize(config_.max_frontier_paths);
+  if (frontiers->size() > static_cast<std::size_t>(config_.max_frontier_paths)) {
+    frontiers->resize(config_.max_frontier_paths);
   }
-  r.timing.dijkstra_s = secondsSince(dijkstra_timer);
+  r->timing.dijkstra_s = secondsSince(dijkstra_timer);
+  return tree;
+}
 
+void HierarchicalPlanner::candidatePaths(const std::vector<std::size_t>& frontiers,
+                                         const TerrainMap* terrain, const VolumetricMap& volume,
+                                         PlanResult* r) {
   const ScopedTimer pw_timer(nullptr);
   std::vector<std::size_t> pw_frontiers;
-  r.pathways = buildPathways(r.local, frontiers, terrain, volume, &pw_frontiers);
-  const ShortestPathTree pw_tree = shortestPaths(r.pathways.graph, 0);
+  r->pathways = buildPathways(r->local, frontiers, terrain, volume, &pw_frontiers);
+  const ShortestPathTree pw_tree = shortestPaths(r->pathways.graph, 0);
   std::vector<std::vector<std::size_t>> pw_paths;
   std::vector<Path3d> shapes;
   std::vector<double> scores;
@@ -445,17 +442,17 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
     auto path = pw_tree.pathTo(f);
     if (path.size() < 2) continue;
     Path3d shape;
-    for (std::size_t v : path) shape.push_back(r.pathways.nodes[v].position);
-    scores.push_back(r.pathways.nodes[f].volumetric_gain -
+    for (std::size_t v : path) shape.push_back(r->pathways.nodes[v].position);
+    scores.push_back(r->pathways.nodes[f].volumetric_gain -
                      config_.deployment.w_length * pw_tree.distance[f]);
     shapes.push_back(std::move(shape));
     pw_paths.push_back(std::move(path));
   }
-  r.timing.pathways_s = secondsSince(pw_timer);
+  r->timing.pathways_s = secondsSince(pw_timer);
 
   const ScopedTimer cluster_timer(nullptr);
   const auto clusters = clusterPaths(shapes, scores, config_.clustering);
-  r.timing.clustering_s = secondsSince(cluster_timer);
+  r->timing.clustering_s = secondsSince(cluster_timer);
 
   const ScopedTimer confidence_timer(nullptr);
   std::unordered_map<std::size_t, std::size_t> to_c;  // G_PW index → G_C index
@@ -473,7 +470,7 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
         std::unordered_map<std::size_t, std::size_t> scratch_to_c;
         std::unordered_set<std::uint64_t> scratch_edges;
         const EvaluatedPath trial =
-            buildCandidate(pw_paths[k], r.pathways, terrain, volume,
+            buildCandidate(pw_paths[k], r->pathways, terrain, volume,
                            CandidateBuild{&scratch, &scratch_to_c, &scratch_edges});
         if (!trial.confidence.penalized) {
           chosen = k;
@@ -481,36 +478,51 @@ PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* 
         }
       }
     }
-    const auto& path = pw_paths[chosen];
-    r.paths.push_back(buildCandidate(path, r.pathways, terrain, volume,
-                                     CandidateBuild{&r.candidate, &to_c, &c_edges}));
+    r->paths.push_back(buildCandidate(pw_paths[chosen], r->pathways, terrain, volume,
+                                      CandidateBuild{&r->candidate, &to_c, &c_edges}));
   }
-  r.timing.confidence_s = secondsSince(confidence_timer);
+  r->timing.confidence_s = secondsSince(confidence_timer);
+}
 
-  r.decision = detector_.update(r.paths);
-  if (r.decision.held && detector_.heldPath() != nullptr) {
-    r.paths.push_back(*detector_.heldPath());  // the deployment in force, from an earlier cycle
-    r.decision.path_index = r.paths.size() - 1;
+void HierarchicalPlanner::decide(PlanResult* r) {
+  r->decision = detector_.update(r->paths);
+  if (r->decision.held && detector_.heldPath() != nullptr) {
+    r->paths.push_back(*detector_.heldPath());  // the deployment in force, from an earlier cycle
+    r->decision.path_index = r->paths.size() - 1;
   }
-  if (r.decision.decision == Decision::kDeploy) {
-    if (!zone_id_) zone_id_ = ZoneId(next_zone_id_++);
-    const EvaluatedPath& p = r.paths[r.decision.path_index];
-    DeploymentZone zone;
-    zone.id = *zone_id_;
-    zone.position = p.positions[r.decision.barrier_index];
-    const std::size_t next = std::min(r.decision.barrier_index + 1, p.positions.size() - 1);
-    const Vec3d d = p.positions[next] - p.positions[r.decision.barrier_index];
-    zone.orientation = Quatd(
-        Eigen::AngleAxisd(d.head<2>().norm() > 0 ? std::atan2(d.y(), d.x()) : 0.0, Vec3d::UnitZ()));
-    zone.path_confidence = static_cast<float>(p.confidence.confidence);
-    zone.frontier_ids = r.decision.frontiers_beyond;
-    zone.reason = r.decision.reason;
-    r.deployment = zone;
-  } else {
+  if (r->decision.decision != Decision::kDeploy) {
     zone_id_.reset();
+    return;
   }
-  updateGlobalGraph(robot, config_.mode == PlannerMode::kGround ? terrain : nullptr, volume, tree,
-                    &r);
+  if (!zone_id_) zone_id_ = ZoneId(next_zone_id_++);
+  const EvaluatedPath& p = r->paths[r->decision.path_index];
+  DeploymentZone zone;
+  zone.id = *zone_id_;
+  zone.position = p.positions[r->decision.barrier_index];
+  const std::size_t next = std::min(r->decision.barrier_index + 1, p.positions.size() - 1);
+  const Vec3d d = p.positions[next] - p.positions[r->decision.barrier_index];
+  zone.orientation = Quatd(
+      Eigen::AngleAxisd(d.head<2>().norm() > 0 ? std::atan2(d.y(), d.x()) : 0.0, Vec3d::UnitZ()));
+  zone.path_confidence = static_cast<float>(p.confidence.confidence);
+  zone.frontier_ids = r->decision.frontiers_beyond;
+  zone.reason = r->decision.reason;
+  r->deployment = zone;
+}
+
+PlanResult HierarchicalPlanner::plan(const PlanarPose& robot, const TerrainMap* terrain,
+                                     const VolumetricMap& volume) {
+  const ScopedTimer total(nullptr);
+  footprint_memo_.clear();  // the maps may have changed since the last cycle
+  PlanResult r;
+  const TerrainMap* ground_terrain = config_.mode == PlannerMode::kGround ? terrain : nullptr;
+  ScopedTimer stage(nullptr);
+  r.local = local_builder_.build(robot, ground_terrain, volume, &next_node_id_);
+  r.timing.local_graph_s = secondsSince(stage);
+  std::vector<std::size_t> frontiers;
+  const ShortestPathTree tree = localFrontiers(terrain, volume, &r, &frontiers);
+  candidatePaths(frontiers, terrain, volume, &r);
+  decide(&r);
+  updateGlobalGraph(robot, ground_terrain, volume, tree, &r);
   r.timing.total_s = secondsSince(total);
   return r;
 }

@@ -68,21 +68,48 @@ void SimBagConfig::validate() const {
   check(start_time_s, GT, 0.0, "start_time");
 }
 
-SimBagStats writeSimBag(const SimBagConfig& c) {
+namespace {
+
+/// The route's way points and speed: the world's own route, or a route file's.
+std::vector<Vec2d> routeOf(const World& world, const SimBagConfig& c, double* speed) {
+  *speed = c.speed_mps;
+  if (c.route != "auto") {
+    const RouteFile rf = readRouteFile(c.route);
+    if (rf.speed_mps > 0.0) *speed = rf.speed_mps;
+    return rf.waypoints;
+  }
+  if (world.info().route.empty()) {
+    throw std::runtime_error("world '" + world.info().name +
+                             "' has no route: give --route <file.yaml>");
+  }
+  return world.info().route;
+}
+
+/// The static transforms, latched as a recorder writes them.
+void writeStatics(rosbag::Bag* bag, const RobotModel& robot, const ros::Time& t0) {
+  tf2_msgs::TFMessage statics;
+  statics.transforms = {toTransformStamped(Transform::Identity(), kSimMapFrame, kSimOdomFrame, t0),
+                        toTransformStamped(robot.T_B_L(), kSimBaseFrame, kSimLidarFrame, t0),
+                        toTransformStamped(robot.T_B_C(), kSimBaseFrame, kSimCameraFrame, t0)};
+  auto latched = boost::make_shared<std::map<std::string, std::string>>();
+  // A custom connection header replaces rosbag's own, so it carries the type fields too.
+  (*latched)["type"] = ros::message_traits::datatype<tf2_msgs::TFMessage>();
+  (*latched)["md5sum"] = ros::message_traits::md5sum<tf2_msgs::TFMessage>();
+  (*latched)["message_definition"] = ros::message_traits::definition<tf2_msgs::TFMessage>();
+  (*latched)["latching"] = "1";
+  (*latched)["callerid"] = "/make_bag";
+  bag->write("/tf_static", t0, statics, latched);
+}
+
+}  // namespace
+
+SimBagStats writeSimBag(const SimBagConfig& c, const SimBagProgress& progress) {
   c.validate();
   const World world = World::fromYamlFile(c.world_file);
   const GroundTruth gt(world);
   const RobotModel robot = RobotModel::husky();
-  std::vector<Vec2d> waypoints = world.info().route;
-  double speed = c.speed_mps;
-  if (c.route != "auto") {
-    const RouteFile rf = readRouteFile(c.route);
-    waypoints = rf.waypoints;
-    if (rf.speed_mps > 0.0) speed = rf.speed_mps;
-  } else if (waypoints.empty()) {
-    throw std::runtime_error("world '" + world.info().name +
-                             "' has no route: give --route <file.yaml>");
-  }
+  double speed = 0.0;
+  const std::vector<Vec2d> waypoints = routeOf(world, c, &speed);
   GroundTrajectory::Config tc;
   tc.speed_mps = speed;
   const GroundTrajectory traj(gt, robot, waypoints, world.info().start_W.z(), tc);
@@ -113,20 +140,7 @@ SimBagStats writeSimBag(const SimBagConfig& c) {
     t.fromNSec(static_cast<std::uint64_t>(std::llround(c.start_time_s * 1e9)) + t_ns);
     return t;
   };
-
-  const ros::Time t0 = stampOf(0);
-  tf2_msgs::TFMessage statics;
-  statics.transforms = {toTransformStamped(Transform::Identity(), kSimMapFrame, kSimOdomFrame, t0),
-                        toTransformStamped(robot.T_B_L(), kSimBaseFrame, kSimLidarFrame, t0),
-                        toTransformStamped(robot.T_B_C(), kSimBaseFrame, kSimCameraFrame, t0)};
-  auto latched = boost::make_shared<std::map<std::string, std::string>>();
-  // A custom connection header replaces rosbag's own, so it carries the type fields too.
-  (*latched)["type"] = ros::message_traits::datatype<tf2_msgs::TFMessage>();
-  (*latched)["md5sum"] = ros::message_traits::md5sum<tf2_msgs::TFMessage>();
-  (*latched)["message_definition"] = ros::message_traits::definition<tf2_msgs::TFMessage>();
-  (*latched)["latching"] = "1";
-  (*latched)["callerid"] = "/make_bag";
-  bag.write("/tf_static", t0, statics, latched);
+  writeStatics(&bag, robot, stampOf(0));
   ++stats.messages["/tf_static"];
 
   const double dt_odom = 1.0 / c.odom_rate_hz;
@@ -150,6 +164,7 @@ SimBagStats writeSimBag(const SimBagConfig& c) {
         const LidarScan scan =
             lidar.scan(world, T_W_B * robot.T_B_L(), streamSeed(c.seed, e.stream, e.index));
         write(kSimLidarTopic, stamp, toPointCloud2(scan, kSimLidarFrame, stamp));
+        if (progress) progress(t_s, stats);
         break;
       }
       case Stream::kCamera: {

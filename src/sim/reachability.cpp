@@ -11,13 +11,13 @@ namespace {
 
 constexpr int kL = ReachabilityMap::kMaxLevels;
 
-struct Floors {
+}  // namespace
+
+struct Reachability::Floors {
   std::vector<float> z, top;
   std::vector<std::uint8_t> local_ok;  // the robot may touch this floor
   std::vector<std::uint8_t> hazard;    // bit d: neighbour d (kNeighbourDx/Dy) is a step or a wall
 };
-
-}  // namespace
 
 void Reachability::Config::validate() const {
   check(resolution_m, GT, 0.0, "resolution_m");
@@ -82,23 +82,22 @@ std::size_t ReachabilityMap::count(State s) const {
   return static_cast<std::size_t>(std::count(state.begin(), state.end(), s));
 }
 
-ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) const {
-  const Config& c = config_;
-  ReachabilityMap m;
-  const Aabb& b = world.bounds();
-  m.grid.origin_m = b.min.head<2>();
-  m.grid.resolution_m = c.resolution_m;
-  m.grid.size_x = static_cast<int>(std::ceil((b.max.x() - b.min.x()) / c.resolution_m));
-  m.grid.size_y = static_cast<int>(std::ceil((b.max.y() - b.min.y()) / c.resolution_m));
-  const std::size_t n = static_cast<std::size_t>(m.grid.size_x) * m.grid.size_y * kL;
-  m.level_z.assign(n, kUnknownF);
-  m.state.assign(n, ReachabilityMap::State::kNone);
-  Floors f;
-  f.top.assign(n, kUnknownF);
-  f.local_ok.assign(n, 0);
-  f.hazard.assign(n, 0);
-  const double cos_max_slope = std::cos(c.max_slope_rad);
+namespace {
 
+/// The cell (ix, iy) of a flat index k = cell · kL + level.
+void cellOf(const ReachabilityMap& m, std::size_t k, int* ix, int* iy) {
+  const std::size_t cell = k / kL;
+  *ix = static_cast<int>(cell % m.grid.size_x);
+  *iy = static_cast<int>(cell / m.grid.size_x);
+}
+
+}  // namespace
+
+void Reachability::floors(const World& world, ReachabilityMap* mp, Floors* fp) const {
+  const Config& c = config_;
+  ReachabilityMap& m = *mp;
+  Floors& f = *fp;
+  const double cos_max_slope = std::cos(c.max_slope_rad);
   // 1. Floors of every column, and whether the robot may stand on each.
   for (int iy = 0; iy < m.grid.size_y; ++iy) {
     for (int ix = 0; ix < m.grid.size_x; ++ix) {
@@ -116,6 +115,11 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
       }
     }
   }
+}
+
+void Reachability::hazards(const ReachabilityMap& m, Floors* fp) const {
+  const Config& c = config_;
+  Floors& f = *fp;
   // 2. Hazards: the directions in which the neighbour has no floor within max_step (a wall, a
   // step, a drop).
   for (int iy = 0; iy < m.grid.size_y; ++iy) {
@@ -132,6 +136,11 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
       }
     }
   }
+}
+
+void Reachability::standable(ReachabilityMap* mp, const Floors& f) const {
+  const Config& c = config_;
+  ReachabilityMap& m = *mp;
   // 3. Standable: every cell under the footprint disc is a safe floor, and no step or wall lies
   // between two cells under it (a step or a wall just outside the footprint does not touch it).
   const std::vector<FootprintCell> disc = footprintDisc(c.footprint_radius_m, c.resolution_m);
@@ -155,6 +164,11 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
       }
     }
   }
+}
+
+void Reachability::floodFill(ReachabilityMap* mp, const Vec3d& start_W) const {
+  const Config& c = config_;
+  ReachabilityMap& m = *mp;
   // 4. Flood fill from the start over standable floors, steps <= max_step.
   const int sx = static_cast<int>(std::floor((start_W.x() - m.grid.origin_m.x()) / c.resolution_m));
   const int sy = static_cast<int>(std::floor((start_W.y() - m.grid.origin_m.y()) / c.resolution_m));
@@ -165,16 +179,11 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
     m.state[m.index(sx, sy, sl)] = ReachabilityMap::State::kReachable;
     queue.push_back(m.index(sx, sy, sl));
   }
-  auto cellOf = [&](std::size_t k, int* ix, int* iy) {
-    const std::size_t cell = k / kL;
-    *ix = static_cast<int>(cell % m.grid.size_x);
-    *iy = static_cast<int>(cell / m.grid.size_x);
-  };
   while (!queue.empty()) {
     const std::size_t k = queue.front();
     queue.pop_front();
     int ix, iy;
-    cellOf(k, &ix, &iy);
+    cellOf(m, k, &ix, &iy);
     for (int d = 0; d < 8; ++d) {
       const int nl =
           m.nearestLevel(ix + kNeighbourDx[d], iy + kNeighbourDy[d], m.level_z[k], c.max_step_m);
@@ -185,6 +194,13 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
       queue.push_back(nk);
     }
   }
+}
+
+void Reachability::deploymentBoundary(ReachabilityMap* mp, const Floors& f) const {
+  const Config& c = config_;
+  ReachabilityMap& m = *mp;
+  const std::size_t n = m.state.size();
+  std::deque<std::size_t> queue;
   // 5. Deployment boundary: breadth-first from the reachable floors through free space the aerial
   // robot fits (vertically overlapping free intervals); every floor deeper than
   // deployment_depth_m names the reachable floor its shortest way started from.
@@ -202,7 +218,7 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
     const std::size_t k = queue.front();
     queue.pop_front();
     int ix, iy;
-    cellOf(k, &ix, &iy);
+    cellOf(m, k, &ix, &iy);
     for (int d = 0; d < 4; ++d) {
       const int jx = ix + kNeighbourDx[d], jy = iy + kNeighbourDy[d];
       if (!m.grid.contains(jx, jy)) continue;
@@ -223,10 +239,32 @@ ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) 
   for (std::size_t k = 0; k < n; ++k) {
     if (!is_boundary[k]) continue;
     int ix, iy;
-    cellOf(k, &ix, &iy);
+    cellOf(m, k, &ix, &iy);
     const Vec2d p = m.grid.cellCenter(ix, iy);
     m.deployment_boundary_W.emplace_back(p.x(), p.y(), m.level_z[k]);
   }
+}
+
+ReachabilityMap Reachability::compute(const World& world, const Vec3d& start_W) const {
+  const Config& c = config_;
+  ReachabilityMap m;
+  const Aabb& b = world.bounds();
+  m.grid.origin_m = b.min.head<2>();
+  m.grid.resolution_m = c.resolution_m;
+  m.grid.size_x = static_cast<int>(std::ceil((b.max.x() - b.min.x()) / c.resolution_m));
+  m.grid.size_y = static_cast<int>(std::ceil((b.max.y() - b.min.y()) / c.resolution_m));
+  const std::size_t n = static_cast<std::size_t>(m.grid.size_x) * m.grid.size_y * kL;
+  m.level_z.assign(n, kUnknownF);
+  m.state.assign(n, ReachabilityMap::State::kNone);
+  Floors f;
+  f.top.assign(n, kUnknownF);
+  f.local_ok.assign(n, 0);
+  f.hazard.assign(n, 0);
+  floors(world, &m, &f);
+  hazards(m, &f);
+  standable(&m, f);
+  floodFill(&m, start_W);
+  deploymentBoundary(&m, f);
   return m;
 }
 

@@ -6,6 +6,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <chrono>
 #include <iostream>
 
 namespace po = boost::program_options;
@@ -53,7 +54,15 @@ int main(int argc, char** argv) {
     }
     c.seed = static_cast<std::uint64_t>(seed);
     c.world_file = me::resolveWorldFile(world, ME_WORLDS_DIR);
-    const me::SimBagStats stats = me::writeSimBag(c);
+    // A progress line every few seconds: a 60 s bag takes minutes to render.
+    auto last = std::chrono::steady_clock::now();
+    const me::SimBagStats stats = me::writeSimBag(c, [&](double t_s, const me::SimBagStats&) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::seconds(5)) return;
+      last = now;
+      std::cout << "make_bag: " << static_cast<int>(t_s) << " of " << c.duration_s << " s written"
+                << std::endl;
+    });
     std::cout << "make_bag: wrote " << c.out << " (" << c.duration_s << " s, route "
               << stats.route_length_m << " m, driven " << stats.distance_driven_m << " m)\n";
     for (const auto& [topic, n] : stats.messages) std::cout << "  " << topic << ": " << n << "\n";

@@ -62,6 +62,18 @@ class FreeSpaceGrid {
 
  private:
   static constexpr std::uint8_t kFree = 1, kBeyond = 2;
+  struct Runs;
+  Runs columnRuns(const World& world, const ReachabilityMap& reach) const;
+  void flyerSteps(const Runs& runs, std::vector<int>* steps,
+                  std::vector<std::uint32_t>* root) const;
+  /// The connected regions of the runs beyond the barrier (per run, its region or -1); counts
+  /// the regions in region_voxels_.
+  std::vector<std::int32_t> beyondRegions(const Runs& runs,
+                                          const std::vector<std::uint8_t>& beyond);
+  void classifyVoxels(const Runs& runs, const std::vector<std::uint8_t>& beyond,
+                      const std::vector<std::int32_t>& run_region);
+  /// Returns the old region ids' new ones (-1: dropped).
+  std::vector<std::int32_t> dropSmallRegions();
   Config config_;
   Vec3d origin_ = Vec3d::Zero();
   Vec3i dims_ = Vec3i::Zero();

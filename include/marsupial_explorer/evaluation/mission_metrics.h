@@ -141,6 +141,10 @@ class MissionMetrics {
   MissionSummary summarize(const CoverageTracker& coverage) const;
 
  private:
+  /// The deployment's handoff (the first accepted record, else the first) and the payload.
+  void summarizeHandoff(MissionSummary* s) const;
+  /// Explored volumes, and the region beyond the barrier nearest the zone.
+  void summarizeCoverage(const CoverageTracker& coverage, MissionSummary* s) const;
   const ReachabilityMap* reach_;
   Config config_;
   std::vector<Vec3d> barrier_W_;

@@ -79,6 +79,10 @@ class AerialDriver {
  private:
   bool tryMove(const Vec3d& wanted);
   bool allowed(const Vec3d& next, double d_next) const;
+  /// The velocity the state wants at p (and its transitions); nullopt when it has just landed.
+  std::optional<Vec3d> wantedVelocity(const Vec3d& p);
+  /// Moves by delta in checked sub-steps (stops at the first refused one).
+  void moveBy(const Vec3d& delta);
   Vec3d slide(const Vec3d& next) const;
   double floorBelow(const Vec3d& p) const;
 

@@ -106,6 +106,16 @@ class HierarchicalPlanner {
   std::optional<NavigationGraph> unifiedGraph(const PlanResult& result, const Header& header) const;
 
  private:
+  /// G_L's gains and frontier flags (eq. 5), its shortest-path tree from the root, and the
+  /// reachable frontiers, highest Φ first, at most max_frontier_paths (plan's first stage).
+  ShortestPathTree localFrontiers(const TerrainMap* terrain, const VolumetricMap& volume,
+                                  PlanResult* r, std::vector<std::size_t>* frontiers);
+  /// G_PW over the paths to `frontiers`, their DTW clusters, and each cluster's candidate path in
+  /// G_C, evaluated (eqs. 6–7).
+  void candidatePaths(const std::vector<std::size_t>& frontiers, const TerrainMap* terrain,
+                      const VolumetricMap& volume, PlanResult* r);
+  /// The detector's decision over r->paths, and the deployment zone of a kDeploy.
+  void decide(PlanResult* r);
   IndexedGraph buildPathways(const IndexedGraph& local, const std::vector<std::size_t>& frontiers,
                              const TerrainMap* terrain, const VolumetricMap& volume,
                              std::vector<std::size_t>* pw_frontiers);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -47,7 +48,10 @@ struct SimBagStats {
   double distance_driven_m = 0.0;
 };
 
+/// Called after each LiDAR scan written: the bag time reached [s] and the counts so far.
+using SimBagProgress = std::function<void(double t_s, const SimBagStats& so_far)>;
+
 /// Writes the bag; throws std::runtime_error (or me::ConfigError) with a clear message.
-SimBagStats writeSimBag(const SimBagConfig& config);
+SimBagStats writeSimBag(const SimBagConfig& config, const SimBagProgress& progress = nullptr);
 
 }  // namespace me

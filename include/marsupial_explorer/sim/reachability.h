@@ -82,6 +82,17 @@ class Reachability {
   ReachabilityMap compute(const World& world, const Vec3d& start_W) const;
 
  private:
+  struct Floors;
+  /// 1. The floors of every column, and whether the robot may stand on each.
+  void floors(const World& world, ReachabilityMap* m, Floors* f) const;
+  /// 2. Hazards: the directions in which a floor's neighbour has none within max_step.
+  void hazards(const ReachabilityMap& m, Floors* f) const;
+  /// 3. Standable floors: the footprint disc on safe floor, no step or wall inside it.
+  void standable(ReachabilityMap* m, const Floors& f) const;
+  /// 4. The flood fill from the start over standable floors.
+  void floodFill(ReachabilityMap* m, const Vec3d& start_W) const;
+  /// 5. The deployment boundary (reachable floors a flyer's shortest way beyond starts from).
+  void deploymentBoundary(ReachabilityMap* m, const Floors& f) const;
   Config config_;
 };
 
