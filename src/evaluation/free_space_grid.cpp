@@ -6,6 +6,8 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <set>
+#include <utility>
 
 namespace me {
 namespace {
@@ -80,20 +82,35 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const ReachabilityMap& reach, c
   const std::vector<std::int32_t> run_region = beyondRegions(runs, beyond);
   classifyVoxels(runs, beyond, run_region);
   const std::vector<std::int32_t> renumber = dropSmallRegions();
-  // Where the shortest ways into the kept regions start.
-  std::vector<std::uint8_t> is_root(runs.size(), 0);
+  // Where the shortest ways into the kept regions start (a floor run, the region it leads to).
+  std::set<std::pair<std::uint32_t, std::int32_t>> ways_in;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     if (run_region[r] >= 0 && renumber[run_region[r]] >= 0 && steps[r] != kUnset) {
-      is_root[root[r]] = 1;
+      ways_in.emplace(root[r], renumber[run_region[r]]);
     }
   }
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (!is_root[r]) continue;
+  std::uint32_t last = std::numeric_limits<std::uint32_t>::max();
+  for (const auto& [r, region] : ways_in) {
     const std::size_t c = runs.column_of[r];
-    beyond_roots_W_.emplace_back(origin_.x() + (static_cast<double>(c % dims_.x()) + 0.5) * s,
-                                 origin_.y() + (static_cast<double>(c / dims_.x()) + 0.5) * s,
-                                 runs.runs[r].z0);
+    const Vec3d p(origin_.x() + (static_cast<double>(c % dims_.x()) + 0.5) * s,
+                  origin_.y() + (static_cast<double>(c / dims_.x()) + 0.5) * s, runs.runs[r].z0);
+    if (r != last) beyond_roots_W_.push_back(p);
+    last = r;
+    ways_in_.push_back({p, region});
   }
+}
+
+int FreeSpaceGrid::regionEnteredNear(const Vec3d& p_W, double radius_m) const {
+  int best = -1;
+  double best_d = radius_m;
+  for (const WayIn& w : ways_in_) {
+    const double d = (w.root_W - p_W).norm();
+    if (d <= best_d) {
+      best_d = d;
+      best = w.region;
+    }
+  }
+  return best;
 }
 
 FreeSpaceGrid::Runs FreeSpaceGrid::columnRuns(const World& world,

@@ -210,6 +210,11 @@ void MissionMetrics::summarizeCoverage(const CoverageTracker& cov, MissionSummar
       }
     }
   }
+  // None that near (a shaft: its loft lies metres above the zone): the region whose way in
+  // starts nearest the zone.
+  if (s.deployment_region < 0) {
+    s.deployment_region = g.regionEnteredNear(s.deployment.p_W, config_.region_search_m);
+  }
   if (s.deployment_region >= 0) {
     const double voxels = static_cast<double>(g.regionVoxels(s.deployment_region));
     s.deployment_region_m3 = voxels * g.voxelVolume();

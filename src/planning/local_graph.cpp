@@ -168,8 +168,11 @@ void LocalGraphBuilder::followPassages(const PlanarPose& robot, const Volumetric
   const auto inBox = [&](const Vec3d& p) {
     return ((p - robot.position).cwiseAbs() - extent).maxCoeff() <= 1e-9;
   };
-  // The free span of the body's centre through p along axis b, counted in steps up to `width`.
+  // The free span of the body's centre through p along axis b, counted in steps up to `width`;
+  // free at both ends of a `width` centred on p reads as wide (two tests where space is open).
   const auto span = [&](const Vec3d& p, int b) {
+    const Vec3d e = 0.5 * width * Vec3d::Unit(b);
+    if (volume.isFree(p + e, r) && volume.isFree(p - e, r)) return width;
     double s = 0.0;
     for (const double sign : {1.0, -1.0}) {
       for (int k = 1; s < width; ++k) {

@@ -44,12 +44,15 @@ TEST(MissionMetrics, ZoneAtTheStairsFootIsAtTheBarrier) {
 // A dead end under a shaft (world_gen --seed 1100 --family shaft, a tuning seed): the region beyond
 // (the upper shaft and the loft) lies metres above the boundary on the floor under the shaft, so
 // the boundary counts through the shortest way into it, as world_gen's analysis counts it.
-TEST(MissionMetrics, AShaftsBoundaryOnTheFloorIsItsBarrier) {
+struct Shaft1100 : ::testing::Test {
   const World world =
       World::fromYamlFile(std::string(ME_SOURCE_DIR) + "/test/data/worlds/gen_shaft_1100.yaml");
   const ReachabilityMap reach =
       Reachability(RobotModel::husky().reachabilityConfig()).compute(world, world.info().start_W);
-  const FreeSpaceGrid grid(world, reach, FreeSpaceGrid::Config());
+  const FreeSpaceGrid grid{world, reach, FreeSpaceGrid::Config()};
+};
+
+TEST_F(Shaft1100, AShaftsBoundaryOnTheFloorIsItsBarrier) {
   EXPECT_GT(grid.beyondVolumeM3(), 50.0);
   const MissionMetrics m(reach, grid, MissionMetrics::Config());
   ASSERT_FALSE(m.barrier().empty());
@@ -59,6 +62,32 @@ TEST(MissionMetrics, AShaftsBoundaryOnTheFloorIsItsBarrier) {
   EXPECT_LT(m.distanceToBarrier(Vec3d(18.5, 0.3, 0.0), &nearest), 2.0) << nearest.transpose();
   EXPECT_LT((nearest.head<2>() - Vec2d(19.353, 1.031)).norm(), 3.0) << nearest.transpose();
   EXPECT_GT(m.distanceToBarrier(Vec3d(2.0, -1.4, 0.0)), 10.0);  // the start area
+}
+
+// The same shaft: a zone on the floor under it lies metres below the loft, the only region
+// beyond, so no beyond voxel is within region_search_m; the region is the one whose way in
+// starts there, and the drone's share of it is reported (held-out 2100-2103 read n/a).
+TEST_F(Shaft1100, AZoneUnderAShaftIsTheLoftsWayIn) {
+  ASSERT_GE(grid.regionCount(), 1u);
+  const Vec3d zone(18.5, 0.3, 0.0);
+  EXPECT_GE(grid.regionEnteredNear(zone, 3.0), 0);
+  EXPECT_EQ(grid.regionEnteredNear(Vec3d(2.0, -1.4, 0.0), 3.0), -1);  // the start area
+  CoverageTracker cov(world, grid, CoverageTracker::Config());
+  MissionMetrics m(reach, grid, MissionMetrics::Config());
+  m.observeTime(100.0);
+  m.addDeployment({110.0, 1, zone, 0.3, "overhead opening"});
+  Transform T = Transform::Identity();
+  T.translation() = Vec3d(19.35, 1.03, 1.2);  // the drone under the shaft, then up it
+  for (int i = 0; i < 12; ++i) {
+    T.translation().z() = 1.2 + 0.6 * i;
+    cov.update(EvalRobot::kAerial, 111.0 + i, T);
+    m.observeTime(111.0 + i);
+  }
+  const MissionSummary s = m.summarize(cov);
+  EXPECT_EQ(s.deployment_region, grid.regionEnteredNear(zone, 3.0));
+  EXPECT_GT(s.deployment_region_m3, 50.0);
+  EXPECT_GT(s.deployment_region_fraction, 0.0);
+  EXPECT_LE(s.deployment_region_fraction, 1.0);
 }
 
 TEST(MissionMetrics, NoBoundaryGivesNoDistance) {

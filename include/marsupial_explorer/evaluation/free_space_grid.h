@@ -52,6 +52,9 @@ class FreeSpaceGrid {
   /// shortest way from the reachable floors to a region beyond starts that near them (a shaft's
   /// boundary on the floor, metres below the loft it leads to; world_truth.cpp's rule).
   std::vector<Vec3d> barrierPoints(const std::vector<Vec3d>& boundary_W) const;
+  /// The region beyond whose shortest way in from the reachable floors starts nearest p_W, within
+  /// radius_m, or -1 (a shaft's loft, entered from the floor under the shaft).
+  int regionEnteredNear(const Vec3d& p_W, double radius_m) const;
 
   std::size_t freeCount() const { return free_count_; }
   std::size_t beyondCount() const { return beyond_count_; }
@@ -84,6 +87,11 @@ class FreeSpaceGrid {
   //! the reachable floors (column centre, floor height) where the shortest ways to the kept
   //! regions beyond start
   std::vector<Vec3d> beyond_roots_W_;
+  struct WayIn {
+    Vec3d root_W;  //!< the floor (column centre, floor height) the way starts from
+    int region;    //!< the kept region it leads to
+  };
+  std::vector<WayIn> ways_in_;
   std::size_t free_count_ = 0, beyond_count_ = 0;
 };
 
