@@ -87,7 +87,7 @@ TEST(LocalGraphBuilder, NodesFollowANarrowShaftToItsTop) {
     uniform += highestReached(buildAt(c, shaft)) >= 7.0;
   }
   EXPECT_EQ(followed, kSeeds);
-  EXPECT_LT(uniform, kSeeds * 3 / 4);  // 9 of 20 seeds when this was written
+  EXPECT_LT(uniform, kSeeds * 3 / 4);  // about half: 18 of 40 seeds in a probe of 1-40
 }
 
 TEST(LocalGraphBuilder, AWideTunnelIsNoPassage) {
